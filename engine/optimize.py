@@ -12,12 +12,15 @@ Every skin layer sits at the surface offset, so K = K_sub + sum_g sum_c x_gc K_g
 K_gc the stiffness of unit coefficient c of group g: thickness derivatives are those
 matrices, exactly (dq = -K^-1 K_gc q for fixed loads; d lambda = phi^T (K_gc - lambda M_gc) phi
 for M-normalised modes).  Angle derivatives use dQbar/dtheta analytically (one extra
-assembly per layer).  Panel buckling factors are differentiated semi-analytically (the
-response derivatives are exact; each factor is re-solved at a perturbed design).
+assembly per layer).  Panel buckling factors are differentiated exactly through the
+panel states (D, S, N) and the buckling modes (`panel_buckling`).
 
-Loads are fixed during a sizing: the design's static load cases, and/or the rigid
-vortex-lattice loads trimmed at each requested load factor.  Constraints: see
-`engine.constraints`.  The optimiser is scipy's SLSQP.
+Loads: the design's static load cases (fixed), and vortex-lattice cases trimmed to
+n W / 2 at each requested load factor or at fixed angles of attack — rigid (fixed
+loads) or elastic (the coupled wing solved exactly at every design by
+`engine.aeroloads`, with exact derivatives of the displacements, trim angles and
+lifts).  Constraints: see `engine.constraints`; with fixed-alpha cases a lift
+requirement L >= n W / 2.  The optimiser is scipy's SLSQP.
 """
 from __future__ import annotations
 
@@ -45,6 +48,10 @@ class Cancelled(Exception):
     """Raised by a progress callback to stop an optimisation."""
 
 
+class TrimError(ValueError):
+    """The elastic wing cannot carry the required lift at any angle of attack."""
+
+
 @dataclass
 class SizingOptions:
     family: str = "VAT"
@@ -65,7 +72,10 @@ class SizingOptions:
     t_min: float | None = None                  # per layer; default 0.005 (4 layers) / 0.020 (1)
     theta_bounds: tuple = (-60.0, 60.0)
     t_max: float = 2.0
-    load_factors: tuple = ()                    # trimmed rigid aero loads at these n
+    load_factors: tuple = ()                    # vortex-lattice loads trimmed to n W / 2 at these n
+    alpha_cases: tuple = ()                     # vortex-lattice loads at these fixed angles (deg)
+    aero_loads: str = "rigid"                   # "rigid" (fixed loads) or "elastic" (coupled, exact)
+    lift_factor: float | None = None            # lift requirement of the alpha cases: L >= n W / 2
     use_design_loads: bool = True
     n_modes: int = 8
     check_points: tuple = (5, 8)                # chordwise x spanwise strain points in the box
@@ -80,6 +90,18 @@ class SizingOptions:
             raise ValueError(f"n_layers must be 1 or 4, got {self.n_layers!r}")
         if self.n_layers == 1 and abs(sum(self.ply_percent) - 100.0) > 1e-6:
             raise ValueError(f"ply percentages must sum to 100, got {self.ply_percent}")
+        if self.aero_loads not in ("rigid", "elastic"):
+            raise ValueError(f"aero_loads must be 'rigid' or 'elastic', got {self.aero_loads!r}")
+        if self.lift_factor is not None and not self.alpha_cases:
+            raise ValueError("lift_factor is the lift requirement of fixed-alpha cases: give alpha_cases "
+                             "(trimmed cases carry n W / 2 by construction)")
+        lo, hi = self.theta_bounds
+        if not lo < hi:
+            raise ValueError(f"theta_bounds must be (low, high) with low < high, got {self.theta_bounds}")
+        if self.t_min is not None and not self.t_min > 0:
+            raise ValueError(f"t_min must be > 0 in, got {self.t_min}")
+        if self.ply_drop is not None and not self.ply_drop > 0:
+            raise ValueError(f"ply_drop must be > 0 in/in (or None), got {self.ply_drop}")
 
 
 @dataclass
@@ -348,30 +370,42 @@ class SizingProblem:
 
     # ------------------------------------------------------------------ loads and points
     def _loads(self):
+        """Fixed load vectors (the design's load cases, and rigid lattice loads) and the
+        elastic lattice cases (solved with the structure at each design, see
+        `engine.aeroloads`)."""
+        from .aeroloads import AeroCase, AeroOperators
+        o = self.opts
         F = []
         self.case_names = []
-        if self.opts.use_design_loads:
+        if o.use_design_loads:
             for c in self.design.load_cases:
-                F.append(load_vector(self.sub, self.pf, c))
+                F.append(self.cons.reduce_vector(load_vector(self.sub, self.pf, c)))
                 self.case_names.append(c.name)
-        if self.opts.load_factors:
-            from .aeroelastic import StaticAeroelastic, flight_condition, panel_forces
+        kind = "elastic" if o.aero_loads == "elastic" else "rigid"
+        cases = [AeroCase(f"{n:+g} g trimmed ({kind} aero)", load_factor=float(n)) for n in o.load_factors]
+        cases += [AeroCase(f"alpha {a:g} deg ({kind} aero)", alpha_deg=float(a)) for a in o.alpha_cases]
+        self.aero_cases, self.aero = cases, None
+        self.flight_weight = None
+        if cases:
+            from .aeroelastic import flight_condition
             if self.design.flight is None:
-                raise ValueError("load_factors need the design's flight condition")
+                raise ValueError("aerodynamic load cases (load_factors, alpha_cases) need the design's flight condition")
             fl = flight_condition(self.design.flight)
-            sa = StaticAeroelastic(self.sub, self.pf, fl)
-            W = fl.weight_lb or float(self.design.flight.get("trim", {}).get("weight_lb", 0.0))
-            if not W:
-                raise ValueError("load_factors need flight.trim.weight_lb")
-            for n in self.opts.load_factors:
-                res = sa.lattice.trim(lift_lbf=0.5 * n * W, q_psi=fl.q_psi)
-                x, y, f = panel_forces(res)
-                F.append(self.sub.point_forces(x, y, f))
-                self.case_names.append(f"{n:+g} g trimmed (rigid aero)")
-        if not F:
-            raise ValueError("no load cases: give the design load_cases or load_factors")
-        self.F = np.column_stack(F)
-        self.Fr = np.column_stack([self.cons.reduce_vector(f) for f in self.F.T])
+            self.flight_weight = fl.weight_lb or float(self.design.flight.get("trim", {}).get("weight_lb", 0.0)) or None
+            if (o.load_factors or o.lift_factor is not None) and not self.flight_weight:
+                raise ValueError("trimmed cases and the lift requirement need flight.trim.weight_lb")
+            self.aero = AeroOperators(self.sub, self.pf, fl)
+            if kind == "rigid":      # loads independent of the design: fixed columns
+                sol = self.aero.solve_cases(self.sub.Kr, cases, self.flight_weight, elastic=False)
+                F += list((self.aero.B @ sol["a"]).T)
+                self.case_names += [c.name for c in cases]
+                self.rigid_aero = {"alpha": sol["alpha"], "lift": sol["lift"]}
+                self.aero_cases = []
+            else:
+                self.case_names += [c.name for c in cases]
+        if not F and not self.aero_cases:
+            raise ValueError("no load cases: give the design load_cases, load_factors or alpha_cases")
+        self.Fr = np.column_stack(F) if F else np.zeros((self.cons.nfree, 0))
 
     def _check_points(self):
         nx, ny = self.opts.check_points
@@ -427,35 +461,131 @@ class SizingProblem:
             ys.append(qf.y)
         self.p_ops, self.p_rows, self.p_y = ops, rows, ys
 
-    def panel_buckling(self, x, Qr) -> np.ndarray:
-        """Lowest buckling factor of every panel for every load case, (ncase, npanels)."""
+    def panel_buckling(self, x, Qr, dQ=None):
+        """Lowest buckling factor of every panel for every load case, (ncase, npanels);
+        with dQ (nfree, nx, ncase) also its exact derivatives (ncase, npanels, nx).
+
+        Chain rule through the panel state: lambda(D, S, N) with D = A h^2 / 12 and
+        S = 5/6 sum Qbar_s t at the centroid and N = sum_p w_p A_p eps_p averaged over the
+        panel; dA = sum_l (Qbar_l dt_l + dQbar_l/dtheta t_l dtheta_l), deps = E dq, and
+        d lambda / d(D, S, N) from the buckling mode (`PanelSet.buckling_sensitivity`)."""
         th = self.angles_of(x)
         tc = self.thickness_coeffs(x).reshape(len(self.groups), -1)
-        nP = len(self.pset)
+        nP, nc_ = len(self.pset), Qr.shape[1]
+        grad = dQ is not None
+        nx = self.nx
         D = np.zeros((nP, 3, 3))
         S = np.zeros((nP, 2, 2))
-        N = np.zeros((Qr.shape[1], nP, 3))
+        N = np.zeros((nc_, nP, 3))
+        if grad:
+            dD = np.zeros((nP, 3, 3, nx))
+            dS = np.zeros((nP, 2, 2, nx))
+            dN = np.zeros((nc_, nP, 3, nx))
         for k, pg in enumerate(self.pset.panels):
-            A = np.zeros((len(self.p_y[k]), 3, 3))
-            Sh = np.zeros((len(self.p_y[k]), 2, 2))
-            h = np.zeros(len(self.p_y[k]))
+            npt = len(self.p_y[k])
+            A = np.zeros((npt, 3, 3))
+            Sh = np.zeros((npt, 2, 2))
+            h = np.zeros(npt)
+            if grad:
+                dA = np.zeros((npt, 3, 3, nx))
+                dSh = np.zeros((npt, 2, 2, nx))
+                dh = np.zeros((npt, nx))
+                dang = self._angle_sensitivity(pg.surface, self.p_y[k])      # per angle variable
             for l, (surf, phi) in enumerate(self.layers):
                 if surf != pg.surface or not np.any(self.mix[l]):
                     continue
                 t = self.p_rows[k] @ (self.mix[l] @ tc)
                 ang = self.layer_angle(surf, phi, th, self.p_y[k])
-                A += qbar(self.mat, ang) * t[:, None, None]
-                Sh += qbar_shear(self.mat, ang) * t[:, None, None]
+                Qb, Qs = qbar(self.mat, ang), qbar_shear(self.mat, ang)
+                A += Qb * t[:, None, None]
+                Sh += Qs * t[:, None, None]
                 h += t
+                if grad:
+                    dt = np.zeros((npt, nx))
+                    for g in np.flatnonzero(self.mix[l]):
+                        dt[:, g * self.nc:(g + 1) * self.nc] = self.mix[l, g] * self.p_rows[k]
+                    dA += Qb[..., None] * dt[:, None, None, :]
+                    dSh += Qs[..., None] * dt[:, None, None, :]
+                    dh += dt
+                    if self.n_ang:
+                        dQb = _dqbar(self.mat, ang) * t[:, None, None]
+                        dQs = _dqbar_shear(self.mat, ang) * t[:, None, None]
+                        for a, da in enumerate(dang):
+                            dA[..., self.n_t + a] += dQb * da[:, None, None]
+                            dSh[..., self.n_t + a] += dQs * da[:, None, None]
             eps = np.einsum("pij,jc->pci", self.p_ops[k], Qr)                # (pts, ncase, 3)
-            Nk = np.einsum("pij,pcj->pci", A, eps)
             w = self.pset.avg_w[k]
-            N[:, k] = np.einsum("p,pci->ci", w, Nk[:-1])
+            N[:, k] = np.einsum("p,pij,pcj->ci", w, A[:-1], eps[:-1])
             D[k] = A[-1] * h[-1] ** 2 / 12          # smeared stacking at the centroid
             S[k] = SHEAR_CORRECTION * Sh[-1]
-        return np.array([self.pset.buckling(D, S, N[c])[:, 0] for c in range(Qr.shape[1])])
+            if grad:
+                deps = np.einsum("pij,jxc->pcix", self.p_ops[k][:-1], dQ)     # (pts, ncase, 3, nx)
+                dN[:, k] = (np.einsum("p,pijx,pcj->cix", w, dA[:-1], eps[:-1])
+                            + np.einsum("p,pij,pcjx->cix", w, A[:-1], deps))
+                dD[k] = dA[-1] * h[-1] ** 2 / 12 + A[-1][..., None] * (h[-1] * dh[-1] / 6)
+                dS[k] = SHEAR_CORRECTION * dSh[-1]
+        if not grad:
+            return np.array([self.pset.buckling(D, S, N[c])[:, 0] for c in range(nc_)])
+        comp = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)]
+        dcoef = np.stack([dD[:, i, j] for i, j in comp] + [dS[:, i, j] for i, j in ((0, 0), (0, 1), (1, 1))],
+                         axis=1)                                             # (np, 9, nx)
+        lams, dlams = [], []
+        for c in range(nc_):
+            lam, dk, dn = self.pset.buckling_sensitivity(D, S, N[c])
+            lams.append(lam)
+            dlams.append(np.einsum("pk,pkx->px", dk, dcoef) + np.einsum("pk,pkx->px", dn, dN[c]))
+        return np.array(lams), np.array(dlams)
 
     # ------------------------------------------------------------------ evaluation
+    def _responses(self, x, K, Kf):
+        """Displacements Qr (nfree, ncase) of every load case — fixed loads first, then
+        the elastic lattice cases — the elastic solution, and a function returning their
+        exact design derivatives dQ (nfree, nx, ncase)."""
+        nfix = self.Fr.shape[1]
+        parts = [solvers.static(Kf, self.Fr)] if nfix else []
+        aero = None
+        if self.aero_cases:
+            try:
+                aero = self.aero.solve_cases(K, self.aero_cases, self.flight_weight)
+            except ValueError as exc:
+                raise TrimError(str(exc)) from None
+            parts.append(aero["q"])
+        Qr = np.hstack(parts)
+
+        def dQ_of():
+            d = []
+            if nfix:
+                rhs = self.force_derivatives(x, self.cons.expand(Qr[:, :nfix]))   # (nfree, nx, nfix)
+                d.append(-solvers.static(Kf, rhs.reshape(rhs.shape[0], -1)).reshape(rhs.shape))
+            if aero is not None:
+                dKZ = self.force_derivatives(x, self.cons.expand(aero["Z"]))     # (nfree, nx, 2)
+                dq, aero["dlift"] = self.aero.sensitivities(aero, self.aero_cases, dKZ)
+                d.append(dq)
+            return np.concatenate(d, axis=2)
+        return Qr, aero, dQ_of
+
+    def _alpha_case_lift(self, aero, grad):
+        """Half-wing lift (lbf) of the fixed-alpha cases and its derivatives (nx, ncase)."""
+        if aero is not None:
+            idx = [i for i, c in enumerate(self.aero_cases) if not c.trimmed]
+            lift = aero["lift"][idx]
+            dlift = aero["dlift"][:, idx].T if grad else None
+        else:
+            na = len(self.opts.alpha_cases)
+            lift = self.rigid_aero["lift"][len(self.rigid_aero["lift"]) - na:]
+            dlift = np.zeros((na, self.nx)) if grad else None
+        return lift, dlift
+
+    def _aero_report(self, aero) -> list:
+        """alpha (deg) and half-wing lift (lbf) of every aerodynamic case."""
+        o = self.opts
+        if not (o.load_factors or o.alpha_cases):
+            return []
+        src = aero if aero is not None else self.rigid_aero
+        names = self.case_names[len(self.case_names) - len(src["alpha"]):]
+        return [{"case": n, "alpha_deg": math.degrees(a), "lift_lbf": float(L), "loads": o.aero_loads}
+                for n, a, L in zip(names, src["alpha"], src["lift"])]
+
     def evaluate(self, x, grad: bool = True) -> dict:
         x = np.asarray(x, float)
         if self._cache_x is not None and np.array_equal(x, self._cache_x) and (self._cache["grad"] or not grad):
@@ -466,24 +596,34 @@ class SizingProblem:
             Kf = solvers.factor(K)
             if o.flutter:
                 solvers.factor(M)
-        except solvers.MechanismError:
-            # a trial point with negative thickness somewhere (between gauge check points):
-            # report it as strongly infeasible so the line search backs off
+            Qr, aero, dQ_of = self._responses(x, K, Kf)
+        except (solvers.MechanismError, TrimError):
+            if self._cache is None:
+                raise
+            # a trial point with negative thickness somewhere (between gauge check points),
+            # or so soft that the elastic wing cannot trim: report it as strongly
+            # infeasible so the line search backs off
             ng = sum(n for _, n in self._cache["names"]) if self._cache else 1
             return {"grad": grad, "weight": float(self.weight(x)), "dweight": self.weight_gradient(),
                     "g": np.full(ng, 1e3), "dg": np.zeros((ng, self.nx)),
                     "names": self._cache["names"] if self._cache else [("strain", 1)], "q": None,
                     "strain_max": 1e3, "singular": True}
-        Qr = solvers.static(Kf, self.Fr)                              # (nfree, ncase)
         th = self.angles_of(x)
-        out = {"grad": grad, "weight": float(self.weight(x)), "dweight": self.weight_gradient()}
+        out = {"grad": grad, "weight": float(self.weight(x)), "dweight": self.weight_gradient(),
+               "aero": self._aero_report(aero)}
         g_parts, dg_parts, names = [], [], []
-        # strains
-        dQ = None
-        if o.strain:
+        dQ = dQ_of() if grad and (o.strain or o.buckling or o.lift_factor is not None) else None
+        # lift requirement of the fixed-alpha cases (trimmed cases meet theirs exactly)
+        if o.lift_factor is not None:
+            Lreq = 0.5 * o.lift_factor * self.flight_weight
+            lift, dlift = self._alpha_case_lift(aero, grad)
+            g_parts.append(1.0 - lift / Lreq)
+            names.append(("lift", len(lift)))
+            out["lift"] = {"required": Lreq, "lift": lift.tolist(), "units": "lbf (half wing)"}
             if grad:
-                rhs = self.force_derivatives(x, self.cons.expand(Qr))   # (nfree, nx, ncase)
-                dQ = -solvers.static(Kf, rhs.reshape(rhs.shape[0], -1)).reshape(rhs.shape)
+                dg_parts.append(-dlift / Lreq)
+        # strains
+        if o.strain:
             gs, dgs = [], []
             for l, (surf, phi) in enumerate(self.layers):
                 if not np.any(self.mix[l]):
@@ -527,25 +667,21 @@ class SizingProblem:
                 if o.flutter_on != "eigenvalues":
                     dratio = dratio / (2 * math.sqrt(lt / lb))
                 dg_parts.append((-dratio / o.flutter_ratio)[None, :])
-        # panel buckling: g = 1 - lambda (semi-analytic: exact dq, factors re-solved)
+        # panel buckling: g = 1 - lambda, exact derivatives through the panel states
         if o.buckling:
-            lam_b = self.panel_buckling(x, Qr)
+            if grad:
+                lam_b, dlam_b = self.panel_buckling(x, Qr, dQ)
+            else:
+                lam_b = self.panel_buckling(x, Qr)
             gb = CN.buckling_constraints(lam_b).ravel()
-            gb = np.maximum(gb, -10.0)            # panels in tension: far from critical
+            clipped = gb < -10.0                  # panels in tension or far from critical
+            gb = np.maximum(gb, -10.0)
             g_parts.append(gb)
             names.append(("buckling", gb.size))
             out["buckling_min_factor"] = float(np.min(lam_b))
             if grad:
-                if dQ is None:
-                    rhs = self.force_derivatives(x, self.cons.expand(Qr))
-                    dQ = -solvers.static(Kf, rhs.reshape(rhs.shape[0], -1)).reshape(rhs.shape)
-                dgb = np.zeros((gb.size, self.nx))
-                for j in range(self.nx):
-                    h = 1e-6 * max(1.0, abs(x[j])) if j < self.n_t else 1e-4
-                    xp = x.copy()
-                    xp[j] += h
-                    gp = np.maximum(CN.buckling_constraints(self.panel_buckling(xp, Qr + h * dQ[:, j, :])).ravel(), -10.0)
-                    dgb[:, j] = (gp - gb) / h
+                dgb = -dlam_b.reshape(-1, self.nx)
+                dgb[clipped] = 0.0
                 dg_parts.append(dgb)
 
         # tow curvature (closed form, finite differences in 2 variables are exact enough)
@@ -782,7 +918,8 @@ def optimize(design, options: SizingOptions | None = None, callback=None, x0=Non
     return SizingResult(
         x=xopt, variables=prob.describe(xopt), weight=prob.weight(xopt), weight_breakdown=breakdown,
         constraints={"max": _max_by_type(r) | {"linear": float(-lin.min()) if len(lin) else None},
-                     "cases": prob.case_names, "flutter": r.get("flutter")},
+                     "cases": prob.case_names, "flutter": r.get("flutter"), "aero": r.get("aero") or [],
+                     "lift": r.get("lift"), "buckling_min_factor": r.get("buckling_min_factor")},
         active=active, converged=success and feasible and not cancelled, feasible=feasible,
         message=("infeasible: the constraints cannot all be met (max g = %.3g); " % gmax if not feasible else "")
         + str(message), iterations=nit, history=history, seconds=time.perf_counter() - t0,

@@ -106,6 +106,28 @@ class PanelSet:
         D (np, 3, 3), S (np, 2, 2) panel stiffness; N (np, 3) = (Nx, Ny, Nxy) lbf/in.
         """
         # each unit matrix has C[r, c] = C[c, r] = 1: K = sum of component * unit
+        return self._solve(D, S, N, n, vectors=False)
+
+    def buckling_sensitivity(self, D: np.ndarray, S: np.ndarray, N: np.ndarray):
+        """Lowest factor lambda (np,) and its exact derivatives with respect to the nine
+        stiffness components (D11 D12 D22 D16 D26 D66 S44 S45 S55), (np, 9), and to
+        (Nx, Ny, Nxy), (np, 3).
+
+        With psi the full buckling mode (w and the condensed rotations) of
+        (K + lambda G) psi = 0: d lambda / dc = -psi^T (dK/dc) psi / psi^T G psi and
+        d lambda / dN_c = -lambda psi^T G_c psi / psi^T G psi (simple eigenvalue; panels
+        that cannot buckle get lambda = inf and zero derivatives)."""
+        lam, psi = self._solve(D, S, N, 1, vectors=True)
+        gc = np.einsum("pi,pcij,pj->pc", psi, self.G_units, psi)              # psi^T G_c psi
+        den = np.einsum("pc,pc->p", N, gc)                                    # psi^T G psi (< 0)
+        kc = np.einsum("pi,pcij,pj->pc", psi, self.K_units, psi)              # psi^T K_c psi
+        ok = np.isfinite(lam) & (den < 0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dk = np.where(ok[:, None], -kc / den[:, None], 0.0)
+            dn = np.where(ok[:, None], -lam[:, None] * gc / den[:, None], 0.0)
+        return lam, dk, dn
+
+    def _solve(self, D, S, N, n, vectors):
         coef = np.stack([D[:, 0, 0], D[:, 0, 1], D[:, 1, 1], D[:, 0, 2], D[:, 1, 2], D[:, 2, 2],
                          S[:, 0, 0], S[:, 0, 1], S[:, 1, 1]], axis=1)
         K = np.einsum("pc,pcij->pij", coef, self.K_units)
@@ -120,11 +142,19 @@ class PanelSet:
         Y = np.linalg.solve(L, Gm)
         Amat = np.linalg.solve(L, np.swapaxes(Y, 1, 2))               # L^-1 (-G) L^-T
         Amat = 0.5 * (Amat + np.swapaxes(Amat, 1, 2))
-        mu = np.linalg.eigvalsh(Amat)                                 # ascending
+        if not vectors:
+            mu = np.linalg.eigvalsh(Amat)                             # ascending
+        else:
+            mu, Y = np.linalg.eigh(Amat)
         mu = mu[:, ::-1][:, :n]                                        # largest mu first
         with np.errstate(divide="ignore"):
             lam = np.where(mu > 1e-12 * np.abs(mu).max(initial=1e-300), 1.0 / mu, np.inf)
-        return lam
+        if not vectors:
+            return lam
+        # the mode of the largest mu: phi = L^-T y on w, the rotations from the condensation
+        phi = np.linalg.solve(np.swapaxes(L, 1, 2), Y[:, :, -1:])[:, :, 0]   # (np, nw)
+        psi = np.concatenate([phi, -np.einsum("pij,pj->pi", X, phi)], axis=1)
+        return lam[:, 0], psi
 
 
 _PSET_CACHE: dict = {}

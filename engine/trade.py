@@ -4,13 +4,17 @@ A matrix file (JSON)::
 
     {"name": "...", "design": "business-jet" | {a wing design},
      "order": 8, "nt": [3, 3], "load_factors": [2.5, -1.0], "processes": 2,
+     "aero_loads": "rigid" | "elastic", "alpha_cases": [4.0], "lift_factor": 2.5,
      "defaults": {...SizingOptions fields...},
      "cases": [{"case": "1a", "family": "UD", "n_layers": 1, "ply_percent": [60, 30, 10],
                 "constraints": ["strain"]}, ...]}
 
 `constraints` switches the optional constraint groups: "strain", "flutter", "ply_percent"
 (bounds from `ply_percent_bounds`, default [0.1, 0.6]), "buckling", "curvature",
-"ply_drop".  `spars` / `ribs` objects override the design's substructure (e.g.
+"ply_drop", "lift" (with `alpha_cases` and `lift_factor`: the fixed-alpha cases must
+lift n W / 2; `lift_factor` alone also switches it on).  `aero_loads` chooses rigid
+(fixed) or elastic (coupled, solved at every design) lattice loads for the trimmed
+`load_factors` and the `alpha_cases`.  `spars` / `ribs` objects override the design's substructure (e.g.
 {"count": 3} puts three evenly spaced spars instead of the design's).  The preset `henson-table-6-3` is the dissertation's Table 6-3: six laminate
 configurations (UD, UDrot, VAT; one layer at 60/30/10 or four layers with +-45 linked)
 times three constraint sets (a: strain; b: + flutter; c: + ply percentages).
@@ -29,11 +33,13 @@ from pathlib import Path
 from .spec import SpecError
 
 PRESET_DIR = Path(__file__).resolve().parent / "presets" / "trades"
-CONSTRAINT_SWITCHES = ("strain", "flutter", "ply_percent", "buckling", "curvature", "ply_drop")
-COLUMNS = ["case", "laminate", "n_layers", "variables", "constraints", "weight_upper_lb", "weight_lower_lb",
-           "weight_total_lb", "max_strain", "max_flutter", "max_curvature", "max_linear", "active",
+CONSTRAINT_SWITCHES = ("strain", "flutter", "ply_percent", "buckling", "curvature", "ply_drop", "lift")
+COLUMNS = ["case", "laminate", "n_layers", "variables", "constraints", "aero_loads", "weight_upper_lb",
+           "weight_lower_lb", "weight_total_lb", "max_strain", "max_flutter", "max_buckling", "max_lift",
+           "max_curvature", "max_linear", "min_buckling_factor", "alpha_deg", "active",
            "iterations", "time_s", "converged", "feasible", "message"]
-UNITS = {"weight_upper_lb": "lb", "weight_lower_lb": "lb", "weight_total_lb": "lb", "time_s": "s"}
+UNITS = {"weight_upper_lb": "lb", "weight_lower_lb": "lb", "weight_total_lb": "lb", "time_s": "s",
+         "alpha_deg": "deg"}
 
 
 def trade_names() -> list[str]:
@@ -58,7 +64,7 @@ def _options(matrix: dict, case: dict):
         raise SpecError(f"cases[{case.get('case')}].constraints", bad[0], f"one of {', '.join(CONSTRAINT_SWITCHES)}")
     kw = dict(matrix.get("defaults", {}))
     kw.update(family=case.get("family", "VAT"), n_layers=int(case.get("n_layers", 4)),
-              nt=tuple(matrix.get("nt", (3, 3))), load_factors=tuple(matrix.get("load_factors", ())),
+              nt=tuple(matrix.get("nt", (3, 3))), load_factors=tuple(case.get("load_factors", matrix.get("load_factors", ()))),
               use_design_loads=bool(matrix.get("use_design_loads", not matrix.get("load_factors"))),
               strain="strain" in cons, flutter="flutter" in cons, buckling="buckling" in cons,
               curvature=("curvature" in cons) or case.get("family") == "VAT",
@@ -67,6 +73,12 @@ def _options(matrix: dict, case: dict):
         kw["ply_percent"] = tuple(case["ply_percent"])
     if "ply_drop" in cons:
         kw["ply_drop"] = float(matrix.get("ply_drop_rate", 0.02))
+    for key in ("aero_loads", "alpha_cases", "lift_factor"):
+        v = case.get(key, matrix.get(key))
+        if v is not None:
+            kw[key] = tuple(float(a) for a in v) if key == "alpha_cases" else v
+    if "lift" in cons and kw.get("lift_factor") is None:
+        raise SpecError(f"cases[{case.get('case')}].lift_factor", None, "the load factor of the lift requirement")
     return SizingOptions(**kw)
 
 
@@ -104,11 +116,21 @@ def run_case(matrix: dict, case: dict) -> dict:
     return {"case": case.get("case"), "laminate": case.get("family"), "n_layers": case.get("n_layers"),
             "variables": len(r.x), "constraints": "+".join(case.get("constraints", ["strain"])),
             "weight_upper_lb": r.weight_breakdown["upper"], "weight_lower_lb": r.weight_breakdown["lower"],
+            "aero_loads": _aero_kind(matrix, case),
             "weight_total_lb": r.weight, "max_strain": mx.get("strain"), "max_flutter": mx.get("flutter"),
+            "max_buckling": mx.get("buckling"), "max_lift": mx.get("lift"),
             "max_curvature": mx.get("curvature"), "max_linear": mx.get("linear"),
+            "min_buckling_factor": r.constraints.get("buckling_min_factor"),
+            "alpha_deg": " / ".join(f"{a['alpha_deg']:.3f}" for a in r.constraints.get("aero") or []) or None,
             "active": "+".join(r.active), "iterations": r.iterations, "time_s": r.seconds,
             "converged": r.converged, "feasible": r.feasible, "message": r.message,
             "angles": r.variables["angles"]}
+
+
+def _aero_kind(matrix: dict, case: dict) -> str | None:
+    if not (case.get("load_factors", matrix.get("load_factors")) or case.get("alpha_cases", matrix.get("alpha_cases"))):
+        return None
+    return case.get("aero_loads", matrix.get("aero_loads", "rigid"))
 
 
 def run_matrix(matrix: dict, processes: int | None = None, progress=None) -> list[dict]:

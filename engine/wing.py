@@ -349,6 +349,22 @@ class WingModel:
             F[self.dof_slice(s, W)] += qf.G[VAL].T @ fz[idx]
         return F
 
+    def point_force_operator(self, x, y) -> np.ndarray:
+        """P (ndof, npts): the load vector of transverse forces fz at (x, y) is P @ fz."""
+        x = np.atleast_1d(np.asarray(x, float))
+        P = np.zeros((self.ndof, len(x)))
+        for s, idx, qf in self._point_basis(x, np.atleast_1d(np.asarray(y, float))):
+            P[self.dof_slice(s, W), idx] = qf.G[VAL].T
+        return P
+
+    def slope_operator(self, x, y) -> np.ndarray:
+        """S (npts, ndof): the streamwise slope w,x of the mid-surface at (x, y) is S @ q."""
+        x = np.atleast_1d(np.asarray(x, float))
+        S = np.zeros((len(x), self.ndof))
+        for s, idx, qf in self._point_basis(x, np.atleast_1d(np.asarray(y, float))):
+            S[idx, self.dof_slice(s, W)] = qf.G[DX]
+        return S
+
     def point_moments(self, x, y, mx, my) -> np.ndarray:
         """Load vector of couples (lbf*in) about +x and +y at (x, y).
 

@@ -79,18 +79,22 @@ def test_an_infeasible_request_is_reported_as_infeasible():
     assert res.message.startswith("infeasible")
 
 
-def test_panel_buckling_sensitivities_match_differences():
+@pytest.mark.parametrize("loads", ["rigid", "elastic"])
+def test_panel_buckling_sensitivities_match_differences(loads):
+    """Exact buckling-factor derivatives (panel states and buckling modes) against
+    central differences of the most critical panel, every variable."""
     d = load_design("business-jet")
     d["order"] = 5
     p = SizingProblem(d, SizingOptions(family="VAT", n_layers=4, nt=(2, 2), buckling=True, strain=False,
                                        curvature=False, load_factors=(2.5,), use_design_loads=False,
-                                       panel_order=5))
+                                       panel_order=5, aero_loads=loads))
     x = p.initial_x()
     r = p.evaluate(x)
     k = int(np.argmax(r["g"]))
-    for j in (0, 4, p.nx - 1):
-        h = 1e-4 if j < p.n_t else 1e-2
+    for j in range(p.nx):
+        h = 2e-5 if j < p.n_t else 1e-3
         e = np.zeros(p.nx)
         e[j] = h
         num = (p.evaluate(x + e, grad=False)["g"][k] - p.evaluate(x - e, grad=False)["g"][k]) / (2 * h)
-        assert r["dg"][k, j] == pytest.approx(num, rel=1e-3, abs=1e-6)
+        tol = 1e-4 if j < p.n_t else 1e-3
+        assert r["dg"][k, j] == pytest.approx(num, rel=tol, abs=1e-7), (loads, j)

@@ -75,3 +75,41 @@ def test_panels_conserve_area_and_carry_the_running_load():
     assert np.all(N[0, lo, 1] < 0) and np.all(N[0, bay, 1] > 0)
     lam = pset.buckling(D, S, N[0])
     assert np.all(np.isfinite(lam[lo, 0])) and np.all(lam[lo, 0] > 0)
+
+
+def test_buckling_factor_derivatives_match_differences():
+    """d lambda / d(D, S, N) from the buckling mode against central differences, on a
+    skewed anisotropic panel under combined compression and shear; and the identity
+    sum_c N_c d lambda / d N_c = -lambda (lambda is homogeneous of degree -1 in N)."""
+    quad = np.array([[-5, -4], [6, -5], [5, 6], [-4, 5]], float)
+    ps = PanelSet([PanelGeometry("upper", quad, 0, 0, 110.0, np.zeros(2))], order=7)
+    D = (DM + D0 * np.array([[0.8, 0.1, 0.15], [0.1, 0.2, 0.05], [0.15, 0.05, 0.1]]))[None]
+    S = (SM + np.array([[0.0, 0.1], [0.1, 0.3]]) * SM[0, 0])[None]
+    N = np.array([[-1.0, -0.3, 0.4]])
+    lam, dk, dn = ps.buckling_sensitivity(D, S, N)
+    assert lam[0] == pytest.approx(ps.buckling(D, S, N)[0, 0], rel=1e-12)
+    assert float(N[0] @ dn[0]) == pytest.approx(-lam[0], rel=1e-8)
+    comps = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)]
+    for c in range(9):
+        Dp, Dm, Sp, Sm = D.copy(), D.copy(), S.copy(), S.copy()
+        if c < 6:
+            i, j = comps[c]
+            h = 1e-5 * D0
+            for M, s in ((Dp, h), (Dm, -h)):
+                M[0, i, j] += s
+                if i != j:
+                    M[0, j, i] += s
+        else:
+            i, j = [(0, 0), (0, 1), (1, 1)][c - 6]
+            h = 1e-5 * SM[0, 0]
+            for M, s in ((Sp, h), (Sm, -h)):
+                M[0, i, j] += s
+                if i != j:
+                    M[0, j, i] += s
+        num = (ps.buckling(Dp, Sp, N)[0, 0] - ps.buckling(Dm, Sm, N)[0, 0]) / (2 * h)
+        assert dk[0, c] == pytest.approx(num, rel=1e-5, abs=1e-9 * abs(lam[0]) / h), c
+    for c in range(3):
+        e = np.zeros((1, 3))
+        e[0, c] = 1e-6
+        num = (ps.buckling(D, S, N + e)[0, 0] - ps.buckling(D, S, N - e)[0, 0]) / 2e-6
+        assert dn[0, c] == pytest.approx(num, rel=1e-5), c

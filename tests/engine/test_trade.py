@@ -41,3 +41,30 @@ def test_table_6_3_preset_is_the_dissertation_matrix():
     m = trade.load_matrix("henson-table-6-3")
     assert len(m["cases"]) == 18
     assert [c["case"] for c in m["cases"][:3]] == ["1a", "1b", "1c"]
+
+
+def test_elastic_loads_and_lift_requirement_in_a_matrix():
+    """Matrix keys reach the sizing: elastic trimmed loads and a fixed-alpha case with
+    its lift requirement; the rows say which loads were used and the trim angles."""
+    m = {"design": "business-jet", "order": 5, "nt": [2, 2], "load_factors": [2.5], "aero_loads": "elastic",
+         "cases": [{"case": "E", "family": "UD", "n_layers": 1, "ply_percent": [60, 30, 10],
+                    "constraints": ["strain"]},
+                   {"case": "R", "family": "UD", "n_layers": 1, "ply_percent": [60, 30, 10],
+                    "constraints": ["strain"], "aero_loads": "rigid"},
+                   {"case": "L", "family": "UD", "n_layers": 1, "ply_percent": [60, 30, 10],
+                    "constraints": ["strain", "lift"], "load_factors": [], "alpha_cases": [8.0],
+                    "lift_factor": 2.5},
+                   {"case": "bad", "family": "UD", "n_layers": 1, "constraints": ["lift"]}]}
+    rows = trade.run_matrix(m, processes=1)
+    e, r, lift, bad = rows
+    assert e["aero_loads"] == "elastic" and r["aero_loads"] == "rigid"
+    assert e["converged"] and r["converged"]
+    # swept back: elastic wash-out moves lift inboard and relieves the root, lighter skins
+    assert e["weight_total_lb"] < r["weight_total_lb"]
+    assert float(e["alpha_deg"]) > float(r["alpha_deg"]) > 0
+    assert lift["converged"] and lift["max_lift"] <= 1e-4 and lift["alpha_deg"] == "8.000"
+    # at 6 deg the rigid wing would lift 62,800 lbf > 56,250, but the elastic one falls short even
+    # at the thickest skins (t_max): reported infeasible, not a result
+    low = trade.run_case(m, dict(m["cases"][2], alpha_cases=[6.0]))
+    assert not low["converged"] and not low["feasible"] and low["message"].startswith("infeasible")
+    assert not bad["converged"] and "lift_factor" in bad["message"]
