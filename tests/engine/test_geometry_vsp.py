@@ -172,9 +172,30 @@ def write_data():
 
 # -- tests ---------------------------------------------------------------------------------
 
+def _same_file(committed: str, generated: str) -> bool:
+    """Same lines and words; numbers equal to 1e-12 relative (the last digits of the
+    trigonometry differ between numpy builds)."""
+    a, b = committed.splitlines(), generated.splitlines()
+    if len(a) != len(b):
+        return False
+    for la, lb in zip(a, b):
+        ca, cb = la.split(", "), lb.split(", ")
+        if len(ca) != len(cb):
+            return False
+        for u, v in zip(ca, cb):
+            if u == v:
+                continue
+            try:
+                if not math.isclose(float(u), float(v), rel_tol=1e-12, abs_tol=1e-12):
+                    return False
+            except ValueError:
+                return False
+    return True
+
+
 def test_committed_files_match_the_generator():
     for fname, make in FILES.items():
-        assert (DATA / fname).read_text() == make(), f"regenerate {fname}: python {__file__}"
+        assert _same_file((DATA / fname).read_text(), make()), f"regenerate {fname}: python {__file__}"
 
 
 @pytest.mark.parametrize("fname,ncols", [("wing_before_3_35.csv", 11), ("wing_after_3_35.csv", 14)])
