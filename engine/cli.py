@@ -77,6 +77,9 @@ def _parser() -> argparse.ArgumentParser:
     t.add_argument("matrix", metavar="MATRIX", help="matrix file (JSON) or preset name")
     t.add_argument("--out", metavar="PREFIX", default=None, help="output prefix (default: the matrix name)")
     t.add_argument("--processes", metavar="N", type=int, default=None, help="worker processes (default 2)")
+    t.add_argument("--aero-loads", choices=("rigid", "elastic"), default=None,
+                   help="override the matrix's vortex-lattice loads: rigid (fixed) or elastic (the "
+                        "coupled wing solved at every design)")
 
     vf = sub.add_parser("verify", help="compare the Ritz wing with its CalculiX shell twin (needs ccx)",
                         description="Build the CalculiX shell model of a wing design (S8R skins on the "
@@ -235,6 +238,10 @@ def _cmd_verify(args) -> int:
 def _cmd_trade(args) -> int:
     from engine import trade
     matrix = trade.load_matrix(args.matrix)
+    if args.aero_loads:
+        matrix["aero_loads"] = args.aero_loads
+        for case in matrix.get("cases", []):
+            case.pop("aero_loads", None)
     t0 = time.perf_counter()
 
     def progress(done, total, row):
