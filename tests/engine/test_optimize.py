@@ -47,23 +47,34 @@ def test_weight_is_linear_and_exact():
     assert engine.run(d)["weight"]["skins"] == pytest.approx(p.weight(x), rel=1e-3)
 
 
-def test_ud_sizing_converges_to_a_kkt_point():
-    d = load_design("henson-tow-steered-wing")
-    d["order"] = 5
-    opts = SizingOptions(family="UD", n_layers=1, nt=(2, 2), check_points=(3, 4), maxiter=60)
-    res = optimize(d, opts)
-    assert res.converged and res.feasible
-    assert res.history and res.history[-1]["weight"] == pytest.approx(res.weight, rel=1e-6)
-    # KKT: grad f = sum mu_i grad g_i over the active set, mu >= 0 (non-negative least squares)
+@pytest.mark.parametrize("family, n_layers, loads", [("UD", 1, "rigid"), ("VAT", 4, "elastic")])
+def test_sizing_converges_to_a_kkt_point(family, n_layers, loads):
+    """Business jet at +2.5 / -1 g (strain-sized): grad f = sum mu_i grad g_i over the
+    active set (nonlinear constraints, gauge/ply rows and bounds within 1e-5), mu >= 0
+    by non-negative least squares; stationarity to 1e-6 of |grad f| (SLSQP ftol 1e-9).
+    The strain constraints must carry part of it: without them the residual is large."""
     from scipy.optimize import nnls
+    d = load_design("business-jet")
+    d["order"] = 5
+    opts = SizingOptions(family=family, n_layers=n_layers, nt=(2, 2), check_points=(3, 4), maxiter=100,
+                         ftol=1e-9, load_factors=(2.5, -1.0), use_design_loads=False, aero_loads=loads)
+    res = optimize(d, opts)
+    assert res.converged and res.feasible and "strain" in res.active
+    assert res.history and res.history[-1]["weight"] == pytest.approx(res.weight, rel=1e-6)
     p = SizingProblem(d, opts)
     r = p.evaluate(res.x)
     A, lb = p.linear_constraints()
-    g = np.concatenate([r["g"], lb - A @ res.x])
-    dg = np.vstack([r["dg"], -A])
-    act = g > -1e-3
-    mu, resid = nnls(-dg[act].T, p.weight_gradient())
-    assert resid <= 2e-2 * np.linalg.norm(p.weight_gradient())
+    B = np.array(p.bounds())
+    g = np.concatenate([r["g"], lb - A @ res.x, B[:, 0] - res.x, res.x - B[:, 1]])
+    dg = np.vstack([r["dg"], -A, -np.eye(p.nx), np.eye(p.nx)])
+    act = g > -1e-5
+    gf = p.weight_gradient()
+    mu, resid = nnls(-dg[act].T, gf)
+    assert resid <= 1e-6 * np.linalg.norm(gf)
+    linear_only = act.copy()
+    linear_only[:len(r["g"])] = False
+    _, resid_lin = nnls(-dg[linear_only].T, gf)
+    assert resid_lin >= 0.1 * np.linalg.norm(gf)
 
 
 def test_an_infeasible_request_is_reported_as_infeasible():
