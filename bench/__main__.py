@@ -90,18 +90,25 @@ def bench_aero(repeat: int):
 
 
 def bench_optimize():
-    """One sizing of the business jet, VAT, 4 layers (27 + 2 variables), strain + flutter + ply %,
-    2.5 g and -1 g trimmed rigid aero loads, order 8 (the dissertation's case 6c)."""
+    """Sizings of the business jet at order 8, 2.5 g and -1 g trimmed: the dissertation's
+    case 6c (VAT, 4 layers, 27 + 2 variables, strain + flutter + ply %) on rigid and on
+    elastic lattice loads, and case 6b with panel buckling (exact buckling derivatives)."""
     from engine.optimize import SizingOptions, optimize
     from engine.presets import load_design
-    d = load_design("business-jet")
-    d["order"] = 8
-    o = SizingOptions(family="VAT", n_layers=4, nt=(3, 3), flutter=True, ply_percent_bounds=(0.1, 0.6),
-                      load_factors=(2.5, -1.0), use_design_loads=False, maxiter=200)
-    t = time.perf_counter()
-    r = optimize(d, o)
-    return [{"case": "sizing 6c (VAT, 4 layers, strain+flutter+ply%)", "total_s": time.perf_counter() - t,
-             "iterations": r.iterations, "weight_lb": r.weight, "converged": r.converged, "message": r.message}]
+    rows = []
+    for label, kw in (("sizing 6c (VAT, 4 layers, strain+flutter+ply%), rigid loads",
+                       dict(ply_percent_bounds=(0.1, 0.6))),
+                      ("sizing 6c, elastic loads", dict(ply_percent_bounds=(0.1, 0.6), aero_loads="elastic")),
+                      ("sizing 6b + panel buckling, rigid loads", dict(buckling=True))):
+        d = load_design("business-jet")
+        d["order"] = 8
+        o = SizingOptions(family="VAT", n_layers=4, nt=(3, 3), flutter=True, load_factors=(2.5, -1.0),
+                          use_design_loads=False, maxiter=200, **kw)
+        t = time.perf_counter()
+        r = optimize(d, o)
+        rows.append({"case": label, "total_s": time.perf_counter() - t, "iterations": r.iterations,
+                     "weight_lb": r.weight, "converged": r.converged, "message": r.message})
+    return rows
 
 
 def bench_fe():

@@ -617,11 +617,12 @@ class SizingProblem:
         if o.lift_factor is not None:
             Lreq = 0.5 * o.lift_factor * self.flight_weight
             lift, dlift = self._alpha_case_lift(aero, grad)
-            g_parts.append(1.0 - lift / Lreq)
+            gl = CN.lift_constraints(lift, Lreq, dlift if grad else None)
+            g_parts.append(gl[0] if grad else gl)
             names.append(("lift", len(lift)))
             out["lift"] = {"required": Lreq, "lift": lift.tolist(), "units": "lbf (half wing)"}
             if grad:
-                dg_parts.append(-dlift / Lreq)
+                dg_parts.append(gl[1])
         # strains
         if o.strain:
             gs, dgs = [], []

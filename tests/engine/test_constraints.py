@@ -5,6 +5,7 @@ import pytest
 from engine.constraints import (Allowables, buckling_constraints, curvature_constraint, frequency_separation,
                                 gauge_rows, ks, ks_gradient, ply_drop_rows, strain_constraint_gradients,
                                 strain_constraints, tow_curvature)
+from engine import constraints as C
 
 
 def test_strain_tension_compression_shear_by_hand():
@@ -58,3 +59,13 @@ def test_ks_bounds_the_maximum_and_its_gradient():
     h = 1e-7
     num = [(ks(g + h * dg[i]) - ks(g - h * dg[i])) / (2 * h) for i in range(4)]
     np.testing.assert_allclose(ks_gradient(g, dg), num, rtol=1e-5, atol=1e-8)
+
+
+def test_lift_requirement_by_hand():
+    """Half wing of W = 45,000 lb at n = 2.5 needs 56,250 lbf: 50,000 lbf gives
+    g = 1 - 50000/56250 = 0.1111 (violated), 60,000 gives -0.0667."""
+    g, dg = C.lift_constraints([50000.0, 60000.0], 56250.0, [[1.0, 2.0], [0.0, -3.0]])
+    assert g == pytest.approx([1 / 9, -1 / 15])
+    assert dg == pytest.approx(np.array([[-1.0, -2.0], [0.0, 3.0]]) / 56250.0)
+    with pytest.raises(ValueError, match="> 0 lbf"):
+        C.lift_constraints([1.0], 0.0)
