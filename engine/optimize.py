@@ -82,6 +82,7 @@ class SizingOptions:
     panel_order: int = 7                        # Ritz order of the skin-panel buckling models (k within 0.1 %)
     maxiter: int = 100
     ftol: float = 1e-6
+    restarts: int = 2                           # SLSQP restarts after a failed subproblem / line search
 
     def __post_init__(self):
         if self.family not in FAMILIES:
@@ -100,6 +101,8 @@ class SizingOptions:
             raise ValueError(f"theta_bounds must be (low, high) with low < high, got {self.theta_bounds}")
         if self.t_min is not None and not self.t_min > 0:
             raise ValueError(f"t_min must be > 0 in, got {self.t_min}")
+        if not (isinstance(self.restarts, int) and self.restarts >= 0):
+            raise ValueError(f"restarts must be a whole number >= 0, got {self.restarts!r}")
         if self.ply_drop is not None and not self.ply_drop > 0:
             raise ValueError(f"ply_drop must be > 0 in/in (or None), got {self.ply_drop}")
 
@@ -856,6 +859,9 @@ class SizingProblem:
         return d
 
 
+SLSQP_RESTART = {4, 6, 8}     # incompatible constraints, singular LSQ matrix, positive directional derivative
+
+
 def optimize(design, options: SizingOptions | None = None, callback=None, x0=None) -> SizingResult:
     """Minimise skin weight with SLSQP.  `callback(record)` is called after every
     iteration with the history record; raising `Cancelled` stops the run (the result
@@ -902,9 +908,20 @@ def optimize(design, options: SizingOptions | None = None, callback=None, x0=Non
     bnds = [(lo / s, hi / s) for (lo, hi), s in zip(prob.bounds(), scale)]
     message, cancelled = "", False
     try:
-        res = minimize(f, x / scale, jac=df, method="SLSQP", bounds=bnds, constraints=cons, callback=record,
-                       options={"maxiter": o.maxiter, "ftol": o.ftol})
-        xopt, message, success, nit = unpack(res.x), res.message, bool(res.success), int(res.nit)
+        z, nit, restarts = x / scale, 0, 0
+        while True:
+            res = minimize(f, z, jac=df, method="SLSQP", bounds=bnds, constraints=cons, callback=record,
+                           options={"maxiter": max(o.maxiter - nit, 1), "ftol": o.ftol})
+            nit += int(res.nit)
+            # SLSQP's quadratic subproblem can fail far from the optimum (incompatible
+            # linearised constraints, a failed line search, a singular LSQ matrix) with a
+            # quasi-Newton Hessian gone stale: restart from where it stopped with a fresh one
+            if res.success or res.status not in SLSQP_RESTART or restarts >= o.restarts or nit >= o.maxiter:
+                break
+            restarts += 1
+            z = res.x
+        xopt, success = unpack(res.x), bool(res.success)
+        message = str(res.message) + (f" (after {restarts} restart{'s' if restarts > 1 else ''})" if restarts else "")
     except Cancelled:
         cancelled = True
         xopt = np.array(history[-1]["x"]) if history else x

@@ -68,3 +68,14 @@ def test_elastic_loads_and_lift_requirement_in_a_matrix():
     low = trade.run_case(m, dict(m["cases"][2], alpha_cases=[6.0]))
     assert not low["converged"] and not low["feasible"] and low["message"].startswith("infeasible")
     assert not bad["converged"] and "lift_factor" in bad["message"]
+
+
+def test_fewer_constraints_are_never_heavier_case_6a_6b():
+    """Table 6-3 at the dissertation's order 8: 6a (strain) is a relaxation of 6b
+    (strain + flutter), so its optimum cannot be heavier (0.1 %). SLSQP stopped in 6a
+    with an incompatible subproblem until it restarted with a fresh Hessian."""
+    m = trade.load_matrix("henson-table-6-3")
+    cases = {c["case"]: c for c in m["cases"]}
+    a, b = trade.run_case(m, cases["6a"]), trade.run_case(m, cases["6b"])
+    assert a["converged"] and b["converged"]
+    assert a["weight_total_lb"] <= b["weight_total_lb"] * 1.001
