@@ -1,15 +1,25 @@
 """Optimise page: minimum skin weight sizing of a wing preset (:func:`engine.optimize.optimize`).
 
 Pick a wing preset, a laminate family (UD / UDrot / VAT), one layer with fixed ply
-percentages or four layers, the constraint groups, the trimmed load factors, the
-Legendre thickness order and the Ritz order, and Run: a background callback (the app's
-``DiskcacheManager``) runs SLSQP and reports every iteration, so the design history
-table, the weight-vs-iteration plot and the progress bar update live.  Cancel stops
-the job (Dash terminates the background process; the history so far is kept).
+percentages or four layers, the constraint groups, the loads — trimmed load factors
+and fixed angles of attack (with an optional lift requirement L >= n W / 2 at those
+angles), on rigid (fixed vortex-lattice) or elastic (the coupled aeroelastic wing,
+solved exactly at every design) aerodynamic loads — the bounds (minimum gauge t_min,
+maximum thickness t_max, fibre-angle bounds for UDrot / VAT, ply-percentage bounds,
+ply-drop rate, flutter ratio, strain knockdown), the Legendre thickness order and the
+Ritz order, and Run: a background callback (the app's ``DiskcacheManager``) runs SLSQP
+and reports every iteration, so the design history table, the weight-vs-iteration plot
+and the progress bar update live.  Cancel stops the job (Dash terminates the
+background process; the history so far is kept).  :func:`check_inputs` turns the form
+into ``(design, SizingOptions)``, with a :class:`FormError` naming the bad input;
+ValueErrors of the engine (e.g. ``SizingOptions`` validation) show as "Invalid design
+or options" (:func:`failure`).
 
 The result panel says prominently whether the run converged to a feasible design (a
 non-converged or infeasible result says so, with the optimiser's message), and shows
-the weights, active constraints, fibre angles and run time; "Apply to Design page"
+the weights, active constraints, fibre angles and run time, the trim angle (deg) and
+half-wing lift (lbf) of every aerodynamic case (with the lift requirement, if any),
+and the minimum panel-buckling factor when buckling is on; "Apply to Design page"
 links to ``/design?d=<sized design>`` (:func:`app.designs.encode_design`), and
 "Download history (CSV)" saves the iteration history.
 
@@ -19,7 +29,12 @@ Stable ids: ``opt-preset``, ``opt-family``, ``opt-layers``, ``opt-constraints``,
 ``opt-status``, ``opt-error``, ``opt-load-factors``, ``opt-design-loads``, ``opt-nt``,
 ``opt-order``, ``opt-maxiter``, ``opt-links``, ``opt-p0`` / ``opt-p45`` / ``opt-p90``,
 ``opt-download-button``, ``opt-history-store``, ``opt-design-button`` /
-``opt-design-download`` (the sized design file, JSON).
+``opt-design-download`` (the sized design file, JSON); loads and bounds:
+``opt-aero-loads``, ``opt-alpha-cases``, ``opt-lift-factor``, ``opt-t-min``,
+``opt-t-max``, ``opt-theta-block`` (``opt-theta-low`` / ``opt-theta-high``),
+``opt-ply-bounds-block`` (``opt-ply-low`` / ``opt-ply-high``), ``opt-ply-drop``,
+``opt-flutter-ratio``, ``opt-knockdown``; results: ``opt-aero`` (table of the
+aerodynamic cases, rows ``opt-aero-row``), ``opt-lift``, ``opt-buckling``.
 """
 from __future__ import annotations
 
@@ -50,13 +65,22 @@ dash.register_page(
 DEFAULT_PRESET = "business-jet"
 FAMILIES = ("UD", "UDrot", "VAT")
 CONSTRAINTS = [("strain", "Strain"), ("flutter", "Flutter (torsion/bending separation)"),
-               ("ply_percent", "Ply percentages 10–60 % (4 layers)"),
+               ("ply_percent", "Ply percentages (4 layers, bounds below)"),
                ("buckling", "Panel buckling")]
-CONSTRAINT_TYPES = ("strain", "flutter", "buckling", "curvature")  # the history's g types
+CONSTRAINT_TYPES = ("strain", "flutter", "buckling", "lift", "curvature")  # the history's g types
 ORDER_DEFAULT, ORDER_MIN, ORDER_MAX = 6, 3, 12
 MAXITER_DEFAULT, MAXITER_MIN, MAXITER_MAX = 100, 1, 1000
 PLY_DEFAULT = (60, 30, 10)
 LOAD_FACTORS_DEFAULT = "2.5, -1"
+AERO_LOADS = ("rigid", "elastic")
+ALPHA_MAX = 20.0                      # |alpha| of the fixed-angle cases, deg
+LIFT_FACTOR_MAX = 20.0                # g
+T_MIN_DEFAULT = {4: 0.005, 1: 0.020}  # in, the engine's defaults (SizingOptions.t_min = None)
+T_MAX_DEFAULT, T_LIMIT = 2.0, 10.0    # in
+THETA_DEFAULT, THETA_LIMIT = (-60.0, 60.0), 90.0            # deg
+PLY_BOUNDS_DEFAULT = (10.0, 60.0)     # % of the skin thickness per layer (4 layers)
+PLY_DROP_MAX = 1.0                    # in/in
+FLUTTER_RATIO_DEFAULT, FLUTTER_RATIO_MAX = 8.0, 100.0
 WEIGHT_COLOR = "#1d5f8a"
 
 
@@ -87,6 +111,46 @@ def parse_load_factors(text) -> tuple[float, ...]:
     return tuple(out)
 
 
+def parse_angles(text) -> tuple[float, ...]:
+    """``"2, 4"`` -> ``(2.0, 4.0)`` (deg); empty -> ``()``; :class:`FormError` otherwise."""
+    if text is None or not str(text).strip():
+        return ()
+    out = []
+    for part in str(text).replace(";", ",").split(","):
+        part = part.strip()
+        if not part:
+            continue
+        try:
+            a = float(part)
+        except ValueError:
+            raise FormError(f"angle of attack {part!r} is not a number (degrees)") from None
+        if not math.isfinite(a) or abs(a) > ALPHA_MAX:
+            raise FormError(f"angles of attack must be within ±{ALPHA_MAX:g}°, got {part!r}")
+        out.append(a)
+    return tuple(out)
+
+
+def _number(v, what, unit="", lo=None, hi=None, lo_open=False, optional=False):
+    """A float within [lo, hi] (``(lo, hi]`` with ``lo_open``); None when empty and
+    ``optional``; :class:`FormError` otherwise."""
+    if v is None or (isinstance(v, str) and not v.strip()):
+        if optional:
+            return None
+        raise FormError(f"{what} is empty")
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        raise FormError(f"{what} is not a number, got {v!r}") from None
+    u = unit if unit in ("", "°") else f" {unit}"
+    if not math.isfinite(x):
+        raise FormError(f"{what} must be a finite number")
+    if lo is not None and (x <= lo if lo_open else x < lo):
+        raise FormError(f"{what} must be {'>' if lo_open else '≥'} {lo:g}{u}, got {x:g}{u}")
+    if hi is not None and x > hi:
+        raise FormError(f"{what} must be ≤ {hi:g}{u}, got {x:g}{u}")
+    return x
+
+
 def _whole(v, lo, hi, what) -> int:
     try:
         n = float(v)
@@ -98,9 +162,22 @@ def _whole(v, lo, hi, what) -> int:
 
 
 def check_inputs(preset, family, layers, p0, p45, p90, constraints, load_factors, design_loads,
-                 nt, order, maxiter, links=("pm45", "skins")):
-    """The validated ``(design dict, SizingOptions)``; :class:`FormError` otherwise."""
+                 nt, order, maxiter, links=("pm45", "skins"), *, aero_loads="rigid",
+                 alpha_cases="", lift_factor=None, t_min=None, t_max=T_MAX_DEFAULT,
+                 theta_low=THETA_DEFAULT[0], theta_high=THETA_DEFAULT[1],
+                 ply_low=PLY_BOUNDS_DEFAULT[0], ply_high=PLY_BOUNDS_DEFAULT[1], ply_drop=None,
+                 flutter_ratio=FLUTTER_RATIO_DEFAULT, knockdown=1.0):
+    """The validated ``(design dict, SizingOptions)``; :class:`FormError` otherwise.
+
+    Units: angles of attack and fibre-angle bounds in deg, load factors in g, t_min /
+    t_max in in, ply-percentage bounds in % (per layer of a 4-layer skin), ply drop in
+    in/in.  Empty t_min: the engine's default gauge; empty ply drop: no limit.  Inputs
+    that do not apply are not checked (fibre-angle bounds for UD, ply-percentage bounds
+    without that constraint, the flutter ratio without flutter).  ``SizingOptions``'s
+    own validation raises a plain ValueError (shown as "Invalid design or options").
+    """
     from engine.optimize import SizingOptions
+    from engine.constraints import Allowables
 
     if not preset or preset not in wing_presets():
         raise FormError("choose a wing preset")
@@ -121,16 +198,68 @@ def check_inputs(preset, family, layers, p0, p45, p90, constraints, load_factors
             raise FormError(f"ply percentages must sum to 100, got {sum(plies):g}")
     cons = set(constraints or [])
     factors = parse_load_factors(load_factors)
+    # aerodynamic loads: rigid / elastic, fixed angles of attack and their lift requirement
+    kind = aero_loads or "rigid"
+    if kind not in AERO_LOADS:
+        raise FormError(f"aero loads must be rigid or elastic, got {aero_loads!r}")
+    alphas = parse_angles(alpha_cases)
+    lift_n = _number(lift_factor, "lift-requirement load factor", "g", 0.0, LIFT_FACTOR_MAX,
+                     lo_open=True, optional=True)
+    if lift_n is not None and not alphas:
+        raise FormError("the lift requirement (L ≥ n W/2) applies to the fixed angles of attack: "
+                        "enter angles of attack, or clear the lift load factor (trimmed load "
+                        "factors carry n W/2 by construction)")
+    aero = bool(factors or alphas)
+    if kind == "elastic" and not aero:
+        raise FormError("elastic aero loads apply to the load factors and angles of attack: "
+                        "enter some, or choose rigid loads")
+    # bounds
+    t_lo = _number(t_min, "minimum gauge t_min", "in", 0.0, T_LIMIT, lo_open=True, optional=True)
+    t_hi = _number(t_max, "maximum thickness t_max", "in", 0.0, T_LIMIT, lo_open=True)
+    gauge = t_lo if t_lo is not None else T_MIN_DEFAULT[n_layers]
+    if n_layers == 1:   # one layer: its thinnest ply at the gauge sets the total
+        share = min(s for s in (plies[0], plies[1] / 2, plies[2]) if s > 0) / 100.0
+        floor, what = gauge / share, (f"the minimum total of one layer ({gauge:g} in on its "
+                                      f"thinnest ply of {100 * share:g} % = {gauge / share:.4g} in)")
+    else:
+        floor, what = gauge, f"the minimum gauge ({gauge:g} in)"
+    if not t_hi > floor:
+        raise FormError(f"the maximum thickness t_max ({t_hi:g} in) must be greater than {what}")
+    theta = THETA_DEFAULT
+    if family != "UD":
+        lo = _number(theta_low, "fibre-angle lower bound θ low", "°", -THETA_LIMIT, THETA_LIMIT)
+        hi = _number(theta_high, "fibre-angle upper bound θ high", "°", -THETA_LIMIT, THETA_LIMIT)
+        if not lo < hi:
+            raise FormError(f"fibre-angle bounds: θ low ({lo:g}°) must be less than θ high ({hi:g}°)")
+        theta = (lo, hi)
+    ply_bounds = None
+    if "ply_percent" in cons and n_layers == 4:
+        pl = _number(ply_low, "ply-percentage lower bound", "%", 0.0, 100.0)
+        ph = _number(ply_high, "ply-percentage upper bound", "%", 0.0, 100.0)
+        if not pl < ph:
+            raise FormError(f"ply-percentage bounds: low ({pl:g} %) must be less than high ({ph:g} %)")
+        if not pl <= 25.0 <= ph:   # four layers share 100 %: each at most low, at least high
+            raise FormError(f"ply-percentage bounds {pl:g}–{ph:g} % cannot be met by four layers "
+                            "(0/+45/−45/90) summing to 100 %: low must be ≤ 25 % and high ≥ 25 %")
+        ply_bounds = (pl / 100.0, ph / 100.0)
+    drop = _number(ply_drop, "ply-drop rate limit", "in/in", 0.0, PLY_DROP_MAX, lo_open=True,
+                   optional=True)
+    ratio = FLUTTER_RATIO_DEFAULT
+    if "flutter" in cons:
+        ratio = _number(flutter_ratio, "flutter ratio (torsion/bending eigenvalues)", "", 1.0,
+                        FLUTTER_RATIO_MAX, lo_open=True)
+    kd = _number(knockdown, "strain knockdown", "", 0.0, 1.0, lo_open=True)
     nt_i = _whole(nt, 2, 3, "thickness order")
     order_i = _whole(order, ORDER_MIN, ORDER_MAX, "Ritz order")
     maxiter_i = _whole(maxiter, MAXITER_MIN, MAXITER_MAX, "max iterations")
     design = engine.presets.load_design(preset)
     design["order"] = order_i
-    if factors and not design.get("flight"):
+    if aero and not design.get("flight"):
         raise FormError(f"the preset {preset} has no flight section, so it cannot be trimmed at "
-                        "load factors: clear the load factors to size it for its load cases")
-    use_design = bool(design_loads) or not factors
-    if use_design and not design.get("load_cases") and not factors:
+                        "load factors or set at angles of attack: clear the load factors and "
+                        "angles to size it for its load cases")
+    use_design = bool(design_loads) or not aero
+    if use_design and not design.get("load_cases") and not aero:
         raise FormError(f"the preset {preset} has no load cases: enter load factors")
     if not cons:
         raise FormError("switch on at least one constraint")
@@ -138,16 +267,18 @@ def check_inputs(preset, family, layers, p0, p45, p90, constraints, load_factors
         family=family, n_layers=n_layers, ply_percent=plies, nt=(nt_i, nt_i),
         link_pm45="pm45" in (links or ()), link_skins="skins" in (links or ()),
         strain="strain" in cons, flutter="flutter" in cons, buckling="buckling" in cons,
-        ply_percent_bounds=(0.1, 0.6) if ("ply_percent" in cons and n_layers == 4) else None,
-        curvature=True, load_factors=factors, use_design_loads=use_design, maxiter=maxiter_i)
+        ply_percent_bounds=ply_bounds, curvature=True, load_factors=factors,
+        alpha_cases=alphas, aero_loads=kind, lift_factor=lift_n, use_design_loads=use_design,
+        t_min=t_lo, t_max=t_hi, theta_bounds=theta, ply_drop=drop, flutter_ratio=ratio,
+        allowables=Allowables(knockdown=kd), maxiter=maxiter_i)
     return design, opts
 
 
 # ------------------------------------------------------------------------- layout
 
-def _num(id_, value, lo, hi, step="any"):
+def _num(id_, value, lo, hi, step="any", placeholder=None):
     return dcc.Input(id=id_, type="number", value=value, min=lo, max=hi, step=step,
-                     className="num-input", style={"width": "100%"})
+                     placeholder=placeholder, className="num-input", style={"width": "100%"})
 
 
 HISTORY_COLUMNS = ([("iteration", "Iteration"), ("weight_lb", "Weight (lb)")]
@@ -192,12 +323,61 @@ def _form() -> html.Div:
                   id="opt-load-factors", type="text", value=LOAD_FACTORS_DEFAULT,
                   placeholder="e.g. 2.5, -1 (empty: the design's load cases)",
                   className="text-input", style={"width": "100%"})),
+              _field("Angles of attack", "deg", dcc.Input(
+                  id="opt-alpha-cases", type="text", value="",
+                  placeholder="e.g. 4, 8 (fixed α cases; optional)",
+                  className="text-input", style={"width": "100%"})),
+              _field("Lift requirement at those angles", "g", _num(
+                  "opt-lift-factor", None, 0, LIFT_FACTOR_MAX,
+                  placeholder="n: L ≥ n W/2 (optional)")),
+              _field("Aero loads", "", dcc.RadioItems(
+                  id="opt-aero-loads", value="rigid", inline=True, className="radio-row",
+                  options=[{"label": " rigid", "value": "rigid"},
+                           {"label": " elastic", "value": "elastic"}])),
               dcc.Checklist(id="opt-design-loads", value=[], className="check-col",
                             options=[{"label": " also the design's static load cases",
                                       "value": "yes"}]),
-              html.P("Load factors trim the rigid vortex-lattice loads (needs a design with a "
-                     "flight section, e.g. business-jet). Without load factors the design's "
-                     "static load cases are used.", className="hint")),
+              html.P("Load factors trim the vortex-lattice loads to n W/2; angles of attack "
+                     "fix α (with a lift requirement n, L ≥ n W/2 becomes a constraint). Rigid: "
+                     "the loads of the undeformed wing, fixed while sizing. Elastic: the coupled "
+                     "aeroelastic wing is solved exactly at every design, so the loads follow "
+                     "the skins — a swept wing washes out under load and trims at a higher "
+                     "angle. Both need a design with a flight section (e.g. business-jet); "
+                     "without load factors or angles the design's static load cases are used.",
+                     className="hint")),
+        _card("Bounds and limits",
+              html.Div(className="field-grid", children=[
+                  _field("Minimum gauge t_min", "in", _num(
+                      "opt-t-min", None, 0, T_LIMIT, placeholder="default")),
+                  _field("Maximum thickness t_max", "in", _num(
+                      "opt-t-max", T_MAX_DEFAULT, 0, T_LIMIT)),
+              ]),
+              html.P(f"t_min: per layer (empty: the default gauge, {T_MIN_DEFAULT[4]:g} in for "
+                     f"4 layers, {T_MIN_DEFAULT[1]:g} in for 1); t_max bounds each Legendre "
+                     "thickness coefficient of a layer (the total thickness for one layer).",
+                     className="hint"),
+              html.Div(id="opt-theta-block", children=html.Div(className="field-grid", children=[
+                  _field("Fibre angle θ low", "deg", _num(
+                      "opt-theta-low", THETA_DEFAULT[0], -THETA_LIMIT, THETA_LIMIT)),
+                  _field("Fibre angle θ high", "deg", _num(
+                      "opt-theta-high", THETA_DEFAULT[1], -THETA_LIMIT, THETA_LIMIT)),
+              ])),
+              html.Div(id="opt-ply-bounds-block", children=html.Div(
+                  className="field-grid", children=[
+                      _field("Ply % low", "%", _num("opt-ply-low", PLY_BOUNDS_DEFAULT[0], 0, 100)),
+                      _field("Ply % high", "%", _num("opt-ply-high", PLY_BOUNDS_DEFAULT[1], 0, 100)),
+                  ])),
+              html.Div(className="field-grid", children=[
+                  _field("Ply-drop rate limit", "in/in", _num(
+                      "opt-ply-drop", None, 0, PLY_DROP_MAX, placeholder="off")),
+                  _field("Flutter ratio", "λt/λb", _num(
+                      "opt-flutter-ratio", FLUTTER_RATIO_DEFAULT, 1, FLUTTER_RATIO_MAX)),
+                  _field("Strain knockdown", "", _num("opt-knockdown", 1.0, 0, 1)),
+              ]),
+              html.P("θ bounds apply to UDrot / VAT; ply % bounds to each layer of a 4-layer "
+                     "skin with the ply-percentage constraint; the flutter ratio is the required "
+                     "torsion/bending eigenvalue ratio (with flutter); the knockdown scales the "
+                     "strain allowables.", className="hint")),
         _card("Resolution",
               html.Div(className="field-grid", children=[
                   _field("Thickness order", "", dcc.RadioItems(
@@ -347,8 +527,9 @@ def result_panel(res: dict) -> list:
             html.Div("The design below is the optimiser's last iterate, not an optimum.",
                      className="stat-detail")])
     wb = res["weight_breakdown"]
-    mx = {k: v for k, v in (res.get("constraints", {}).get("max") or {}).items() if v is not None}
-    return [banner, html.Div(className="summary", children=[
+    cons = res.get("constraints") or {}
+    mx = {k: v for k, v in (cons.get("max") or {}).items() if v is not None}
+    stats = [
         _stat("Skin weight (lb)", f"{res['weight']:.2f}",
               f"upper {_f(wb.get('upper')):.2f} / lower {_f(wb.get('lower')):.2f}", id="opt-weight"),
         _stat("Active constraints", ", ".join(res["active"]) or "none",
@@ -357,7 +538,40 @@ def result_panel(res: dict) -> list:
               _angles_text(res["variables"].get("angles") or {}), id="opt-angles"),
         _stat("Run", f"{res['seconds']:.1f} s", f"{res['iterations']} iterations",
               id="opt-time"),
-    ])]
+    ]
+    kb = _f(cons.get("buckling_min_factor"))
+    if kb is not None:
+        stats.append(_stat("Min buckling factor", f"{kb:.3g}",
+                           "panel buckling (critical when below 1)", id="opt-buckling"))
+    return [banner, html.Div(className="summary", children=stats)] + aero_panel(cons)
+
+
+def aero_panel(cons: dict) -> list:
+    """The trim angle (deg) and half-wing lift (lbf) of each aerodynamic case, and the
+    lift requirement of the fixed-alpha cases; [] without aerodynamic cases."""
+    cases = cons.get("aero") or []
+    if not cases:
+        return []
+    lift = cons.get("lift") or None
+    head = html.Thead(html.Tr([html.Th("Aerodynamic case", style={"width": "auto"}),
+                               html.Th("Loads"), html.Th("α (deg)"), html.Th("Lift (lbf)")]))
+    body = []
+    for c in cases:
+        a, L = _f(c.get("alpha_deg")), _f(c.get("lift_lbf"))
+        body.append(html.Tr(className="opt-aero-row", children=[
+            html.Td(str(c.get("case", "")), className="label", style={"width": "auto"}),
+            html.Td(str(c.get("loads") or ""), className="label"),
+            html.Td("–" if a is None else f"{a:+.3f}", className="opt-aero-alpha"),
+            html.Td("–" if L is None else f"{L:,.0f}", className="opt-aero-lift")]))
+    out = [html.Table(id="opt-aero", className="results-table opt-aero",
+                      children=[head, html.Tbody(body)])]
+    detail = "Half-wing lift; trimmed cases carry n W/2 by construction."
+    if lift and _f(lift.get("required")) is not None:
+        got = ", ".join(f"{_f(v):,.0f}" for v in lift.get("lift") or [] if _f(v) is not None)
+        detail = (f"Lift requirement of the fixed-α cases: L ≥ {_f(lift['required']):,.0f} lbf "
+                  f"(half wing); lift {got or '–'} lbf. " + detail)
+    out.append(html.P(detail, id="opt-lift", className="hint"))
+    return out
 
 
 def jsonable(obj):
@@ -384,11 +598,35 @@ def apply_href(design: dict) -> str | None:
     return f"/design?d={token}"
 
 
+def failure(exc: Exception) -> tuple[list, str]:
+    """The error banner and status of a run that stopped with `exc`: a bad input
+    (:class:`FormError`), a design or options the engine refuses (SpecError or a
+    ValueError, e.g. from ``SizingOptions`` validation or a preset without a trim
+    weight), or an unexpected failure."""
+    if isinstance(exc, FormError):
+        return [html.Strong("Check the inputs:"), html.Span(str(exc))], "Not run."
+    if isinstance(exc, (SpecError, ValueError)):
+        return [html.Strong("Invalid design or options:"), html.Span(str(exc))], "Failed."
+    return [html.Strong("The optimisation failed:"),
+            html.Span(f"{type(exc).__name__}: {exc}")], "Failed."
+
+
 # ---------------------------------------------------------------------- callbacks
 
 @callback(Output("opt-ply-block", "hidden"), Input("opt-layers", "value"))
 def _ply_block(layers):
     return layers != 1
+
+
+@callback(Output("opt-theta-block", "hidden"), Input("opt-family", "value"))
+def _theta_block(family):
+    return family == "UD"
+
+
+@callback(Output("opt-ply-bounds-block", "hidden"), Input("opt-layers", "value"),
+          Input("opt-constraints", "value"))
+def _ply_bounds_block(layers, constraints):
+    return not (layers == 4 and "ply_percent" in (constraints or []))
 
 
 @callback(
@@ -413,7 +651,15 @@ def _ply_block(layers):
                load_factors=State("opt-load-factors", "value"),
                design_loads=State("opt-design-loads", "value"),
                nt=State("opt-nt", "value"), order=State("opt-order", "value"),
-               maxiter=State("opt-maxiter", "value"), links=State("opt-links", "value")),
+               maxiter=State("opt-maxiter", "value"), links=State("opt-links", "value"),
+               aero_loads=State("opt-aero-loads", "value"),
+               alpha_cases=State("opt-alpha-cases", "value"),
+               lift_factor=State("opt-lift-factor", "value"), t_min=State("opt-t-min", "value"),
+               t_max=State("opt-t-max", "value"), theta_low=State("opt-theta-low", "value"),
+               theta_high=State("opt-theta-high", "value"), ply_low=State("opt-ply-low", "value"),
+               ply_high=State("opt-ply-high", "value"), ply_drop=State("opt-ply-drop", "value"),
+               flutter_ratio=State("opt-flutter-ratio", "value"),
+               knockdown=State("opt-knockdown", "value")),
     background=True,
     running=[(Output("opt-run", "disabled"), True, False),
              (Output("opt-cancel", "disabled"), False, True)],
@@ -424,7 +670,7 @@ def _ply_block(layers):
     prevent_initial_call=True,
 )
 def _run(set_progress, n_clicks, preset, family, layers, p0, p45, p90, constraints,
-         load_factors, design_loads, nt, order, maxiter, links):
+         load_factors, design_loads, nt, order, maxiter, links, **options):
     from engine.optimize import optimize
 
     keep = dict(result=no_update, actions_hidden=no_update, href=no_update, table=no_update,
@@ -432,11 +678,14 @@ def _run(set_progress, n_clicks, preset, family, layers, p0, p45, p90, constrain
     t0 = time.perf_counter()
     try:
         design, opts = check_inputs(preset, family, layers, p0, p45, p90, constraints,
-                                    load_factors, design_loads, nt, order, maxiter, links)
+                                    load_factors, design_loads, nt, order, maxiter, links,
+                                    **options)
         rows: list[dict] = []
+        aero = (f", {opts.aero_loads} aero loads"
+                if opts.load_factors or opts.alpha_cases else "")
         set_progress(("0", str(opts.maxiter), f"Setting up {preset} ({family}, {opts.n_layers} "
-                      f"layer{'s' if opts.n_layers > 1 else ''}, Ritz order {design['order']})…",
-                      [], empty_figure("Waiting for the first iteration…"), []))
+                      f"layer{'s' if opts.n_layers > 1 else ''}, Ritz order {design['order']}"
+                      f"{aero})…", [], empty_figure("Waiting for the first iteration…"), []))
 
         def report(rec):
             rows.append(history_row(rec))
@@ -449,17 +698,11 @@ def _run(set_progress, n_clicks, preset, family, layers, p0, p45, p90, constrain
         from engine.threads import limited
         with limited():  # STEERWING_BLAS_THREADS (default 1): processes share the cores
             res = jsonable(optimize(design, opts, callback=report).to_dict())
-    except FormError as exc:
-        return {**keep, "error": [html.Strong("Check the inputs:"), html.Span(str(exc))],
-                "error_hidden": False, "status": "Not run."}
-    except (SpecError, ValueError) as exc:
-        return {**keep, "error": [html.Strong("Invalid design or options:"), html.Span(str(exc))],
-                "error_hidden": False, "status": "Failed."}
-    except Exception as exc:  # noqa: BLE001
-        log.exception("optimise %s failed", preset)
-        return {**keep, "error": [html.Strong("The optimisation failed:"),
-                                  html.Span(f"{type(exc).__name__}: {exc}")],
-                "error_hidden": False, "status": "Failed."}
+    except Exception as exc:  # noqa: BLE001  (failure() logs the unexpected ones)
+        if not isinstance(exc, (FormError, SpecError, ValueError)):
+            log.exception("optimise %s failed", preset)
+        error, status = failure(exc)
+        return {**keep, "error": error, "error_hidden": False, "status": status}
     rows = [history_row(r) for r in res["history"]]
     href = apply_href(res["design"])
     verdict = "converged" if res["converged"] else (

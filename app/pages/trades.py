@@ -3,11 +3,16 @@
 Either a preset matrix (``henson-table-6-3``: the dissertation's Table 6-3, 18 cases;
 about 30 s at Ritz order 8 with two processes, order 6 is a quick run) or a user sweep
 built on the page: laminate families x numbers of layers (x spar counts), on one wing
-preset, with one constraint set and loads.  The matrix runs in a background callback
+preset, with one constraint set and loads (trimmed load factors on rigid or elastic
+vortex-lattice loads, the matrix key ``aero_loads``; a preset keeps its own).  The
+matrix runs in a background callback
 (the app's ``DiskcacheManager``) through :func:`engine.trade.run_matrix`; the progress
 bar and the table fill case by case, Cancel stops the job.
 
-The table is sortable and filterable (headers with units), the bar chart compares the
+The table is sortable and filterable (headers with units, :data:`engine.trade.UNITS`;
+every column of :data:`engine.trade.COLUMNS`, including the aero loads, the buckling
+and lift constraint maxima, the minimum panel-buckling factor and the angle of attack
+of each aerodynamic case), the bar chart compares the
 total skin weight per case coloured by laminate (hatched: not converged / infeasible),
 and "Export CSV" downloads :func:`engine.trade.to_csv` (units in the headers, text cells
 neutralised against spreadsheet formula injection).
@@ -16,7 +21,8 @@ Stable ids: ``trade-preset``, ``trade-order``, ``trade-run``, ``trade-cancel``,
 ``trade-progress``, ``trade-table``, ``trade-fig``, ``trade-export``; also
 ``trade-status``, ``trade-error``, ``trade-design``, ``trade-families``,
 ``trade-layers``, ``trade-spars``, ``trade-constraints``, ``trade-load-factors``,
-``trade-nt``, ``trade-processes``, ``trade-download``, ``trade-store``.
+``trade-aero-loads``, ``trade-nt``, ``trade-processes``, ``trade-download``,
+``trade-store``.
 """
 from __future__ import annotations
 
@@ -54,18 +60,29 @@ LAMINATE_COLORS = {"UD": "#1d5f8a", "UDrot": "#e07b39", "VAT": "#2e8b57"}
 MAX_CASES = 60
 MAX_PROCESSES = max(1, min(4, os.cpu_count() or 1))
 
-LABELS = {
+AERO_LOADS = ("rigid", "elastic")
+LABELS = {   # header text; units are appended from engine.trade.UNITS (see label())
     "case": "Case", "laminate": "Laminate", "n_layers": "Layers", "variables": "Variables",
-    "constraints": "Constraints", "weight_upper_lb": "Upper weight (lb)",
-    "weight_lower_lb": "Lower weight (lb)", "weight_total_lb": "Total weight (lb)",
+    "constraints": "Constraints", "aero_loads": "Aero loads", "weight_upper_lb": "Upper weight",
+    "weight_lower_lb": "Lower weight", "weight_total_lb": "Total weight",
     "max_strain": "max g strain", "max_flutter": "max g flutter",
-    "max_curvature": "max g curvature", "max_linear": "max g linear", "active": "Active",
-    "iterations": "Iterations", "time_s": "Time (s)", "converged": "Converged",
+    "max_buckling": "max g buckling", "max_lift": "max g lift",
+    "max_curvature": "max g curvature", "max_linear": "max g linear",
+    "min_buckling_factor": "Min buckling factor", "alpha_deg": "α per aero case",
+    "active": "Active", "iterations": "Iterations", "time_s": "Time", "converged": "Converged",
     "feasible": "Feasible", "message": "Message",
 }
 NUMERIC = {"n_layers", "variables", "weight_upper_lb", "weight_lower_lb", "weight_total_lb",
-           "max_strain", "max_flutter", "max_curvature", "max_linear", "iterations", "time_s"}
+           "max_strain", "max_flutter", "max_buckling", "max_lift", "max_curvature",
+           "max_linear", "min_buckling_factor", "iterations", "time_s"}
 INTEGER = {"n_layers", "variables", "iterations"}
+
+
+def label(column: str) -> str:
+    """The header of a table column, with its unit: ``"Total weight (lb)"``."""
+    text = LABELS.get(column, column.replace("_", " "))
+    unit = T.UNITS.get(column)
+    return f"{text} ({unit})" if unit else text
 
 
 class FormError(ValueError):
@@ -113,8 +130,11 @@ def parse_spars(text) -> list[int | None]:
 
 
 def build_matrices(preset, order, design, families, layers, spars, constraints, load_factors,
-                   nt, processes) -> list[dict]:
-    """The matrices to run (one per spar count of a sweep); :class:`FormError` otherwise."""
+                   nt, processes, aero_loads="rigid") -> list[dict]:
+    """The matrices to run (one per spar count of a sweep); :class:`FormError` otherwise.
+
+    ``aero_loads`` ("rigid" / "elastic") applies to a sweep's load factors; a preset
+    matrix keeps its own."""
     order_i = _whole(order, ORDER_MIN, ORDER_MAX, "Ritz order")
     if preset and preset != SWEEP:
         if preset not in T.trade_names():
@@ -132,6 +152,12 @@ def build_matrices(preset, order, design, families, layers, spars, constraints, 
     if not cons:
         raise FormError("switch on at least one constraint")
     factors = parse_load_factors(load_factors)
+    kind = aero_loads or "rigid"
+    if kind not in AERO_LOADS:
+        raise FormError(f"aero loads must be rigid or elastic, got {aero_loads!r}")
+    if kind == "elastic" and not factors:
+        raise FormError("elastic aero loads apply to the load factors: enter load factors, or "
+                        "choose rigid loads")
     import engine.presets
     d = engine.presets.load_design(design)
     if factors and not d.get("flight"):
@@ -157,6 +183,8 @@ def build_matrices(preset, order, design, families, layers, spars, constraints, 
         m = {"name": "user sweep", "design": design, "order": order_i, "nt": [nt_i, nt_i],
              "load_factors": factors, "use_design_loads": not factors, "cases": cases,
              "processes": processes}
+        if factors:
+            m["aero_loads"] = kind
         if count is not None:
             m["spars"] = {"count": count}
         out.append(m)
@@ -205,6 +233,14 @@ def _form() -> html.Div:
                 id="trade-load-factors", type="text", value="2.5, -1",
                 placeholder="empty: the design's load cases", className="text-input",
                 style={"width": "100%"})),
+            _field("Aero loads", "", dcc.RadioItems(
+                id="trade-aero-loads", value="rigid", inline=True, className="radio-row",
+                options=[{"label": " rigid", "value": "rigid"},
+                         {"label": " elastic", "value": "elastic"}])),
+            html.P("Rigid: the trimmed loads of the undeformed wing, fixed while sizing. "
+                   "Elastic: the coupled aeroelastic wing trimmed exactly at every design "
+                   "(slower; a swept wing washes out and trims at a higher angle).",
+                   className="hint"),
             _field("Thickness order", "", dcc.RadioItems(
                 id="trade-nt", value=3, inline=True, className="radio-row",
                 options=[{"label": " 2×2", "value": 2}, {"label": " 3×3", "value": 3}])),
@@ -223,7 +259,7 @@ def _form() -> html.Div:
 def columns() -> list[dict]:
     out = []
     for c in T.COLUMNS:
-        col = {"id": c, "name": LABELS.get(c, c)}
+        col = {"id": c, "name": label(c)}
         if c in INTEGER:
             col["type"] = "numeric"
         elif c in NUMERIC:
@@ -367,7 +403,8 @@ def _sweep_block(preset):
                processes=State("trade-processes", "value"), design=State("trade-design", "value"),
                families=State("trade-families", "value"), layers=State("trade-layers", "value"),
                spars=State("trade-spars", "value"), constraints=State("trade-constraints", "value"),
-               load_factors=State("trade-load-factors", "value"), nt=State("trade-nt", "value")),
+               load_factors=State("trade-load-factors", "value"), nt=State("trade-nt", "value"),
+               aero_loads=State("trade-aero-loads", "value")),
     background=True,
     running=[(Output("trade-run", "disabled"), True, False),
              (Output("trade-cancel", "disabled"), False, True)],
@@ -378,13 +415,13 @@ def _sweep_block(preset):
     prevent_initial_call=True,
 )
 def _run(set_progress, n_clicks, preset, order, processes, design, families, layers, spars,
-         constraints, load_factors, nt):
+         constraints, load_factors, nt, aero_loads="rigid"):
     keep = dict(table=no_update, figure=no_update, store=no_update)
     t0 = time.perf_counter()
     try:
         n_proc = _whole(processes, 1, MAX_PROCESSES, "processes")
         matrices = build_matrices(preset, order, design, families, layers, spars, constraints,
-                                  load_factors, nt, n_proc)
+                                  load_factors, nt, n_proc, aero_loads)
         total = sum(len(m["cases"]) for m in matrices)
         rows: list[dict] = []
         set_progress(("0", str(total), f"Running 0 / {total} cases…", [], empty_figure(

@@ -43,6 +43,51 @@ def test_matrices_are_built_from_the_inputs(dash_app):
             tr.build_matrices(*args)
 
 
+def test_sweeps_choose_rigid_or_elastic_aero_loads(dash_app):
+    import app.pages.trades as tr
+
+    args = (tr.SWEEP, 5, "business-jet", ["UD"], [4], "", ["strain"], "2.5, -1", 2, 1)
+    [m] = tr.build_matrices(*args, "elastic")
+    assert m["aero_loads"] == "elastic" and m["load_factors"] == [2.5, -1.0]
+    [m] = tr.build_matrices(*args)                                  # default: rigid
+    assert m["aero_loads"] == "rigid"
+    [m] = tr.build_matrices(*args[:7], "", 2, 1, "rigid")           # design load cases only
+    assert "aero_loads" not in m and m["use_design_loads"] is True
+    with pytest.raises(tr.FormError, match="elastic aero loads apply to the load factors"):
+        tr.build_matrices(*args[:7], "", 2, 1, "elastic")
+    with pytest.raises(tr.FormError, match="rigid or elastic"):
+        tr.build_matrices(*args, "flexible")
+    [m] = tr.build_matrices("henson-table-6-3", 6, None, None, None, None, None, None, None, 2,
+                            "elastic")
+    assert "aero_loads" not in m                                    # a preset keeps its own
+    # what the engine makes of it: elastic trimmed cases
+    import engine.trade as T
+    [m] = tr.build_matrices(*args, "elastic")
+    assert T._options(m, m["cases"][0]).aero_loads == "elastic"
+
+
+def test_every_column_has_a_header_with_its_unit(dash_app):
+    import app.pages.trades as tr
+    import engine.trade as T
+
+    cols = tr.columns()
+    assert [c["id"] for c in cols] == T.COLUMNS
+    names = {c["id"]: c["name"] for c in cols}
+    assert set(T.COLUMNS) <= set(tr.LABELS)                        # no raw ids as headers
+    for c, unit in T.UNITS.items():
+        assert names[c].endswith(f"({unit})"), names[c]
+    assert names["alpha_deg"] == "α per aero case (deg)" and names["aero_loads"] == "Aero loads"
+    assert names["max_buckling"] == "max g buckling" and names["max_lift"] == "max g lift"
+    assert names["min_buckling_factor"] == "Min buckling factor"
+    types = {c["id"]: c["type"] for c in cols}
+    assert types["min_buckling_factor"] == types["max_lift"] == "numeric"
+    assert types["alpha_deg"] == types["aero_loads"] == "text"     # "5.214 / -4.198", "rigid"
+    rows = tr.table_rows([{"case": "a", "aero_loads": "elastic", "alpha_deg": "7.349 / -4.891",
+                           "min_buckling_factor": 2.25, "max_lift": None, "converged": True}])
+    assert rows[0]["aero_loads"] == "elastic" and rows[0]["min_buckling_factor"] == 2.25
+    assert rows[0]["converged"] == "yes"
+
+
 def _scroll(dash_duo, el):
     dash_duo.driver.execute_script("arguments[0].scrollIntoView({block: 'center'});", el)
 
@@ -54,6 +99,22 @@ def _set(dash_duo, selector, value):
     el.send_keys(Keys.BACKSPACE)
     if value != "":
         el.send_keys(str(value))
+
+
+def _select(dash_duo, selector, text):
+    """Pick the option labelled `text` of a dcc.Dropdown (the option is scrolled into view
+    first: an open menu scrolls to the current value, so an option above it can sit under
+    the menu's sticky search box)."""
+    el = dash_duo.find_element(selector)
+    _scroll(dash_duo, el)
+    el.click()
+    menu = dash_duo.wait_for_element(".dash-dropdown-options", timeout=5)
+    for option in menu.find_elements("css selector", ".dash-dropdown-option"):
+        if option.text == text:
+            dash_duo.driver.execute_script("arguments[0].scrollIntoView({block: 'center'});", option)
+            option.click()
+            return
+    raise AssertionError(f"no option {text!r} in {selector}: {menu.text!r}")
 
 
 def _check(dash_duo, container, wanted):
@@ -75,11 +136,9 @@ def test_trades_page_sweep_and_export(dash_duo, dash_app):
     dash_duo.wait_for_element("#trade-run", timeout=20)
     assert "30 s" in dash_duo.find_element("#trade-order-hint").text
 
-    _scroll(dash_duo, dash_duo.find_element("#trade-preset"))
-    dash_duo.select_dcc_dropdown("#trade-preset", value="User sweep (below)")
+    _select(dash_duo, "#trade-preset", "User sweep (below)")
     dash_duo.wait_for_element("#trade-sweep-block.sweep-on", timeout=5)
-    _scroll(dash_duo, dash_duo.find_element("#trade-design"))
-    dash_duo.select_dcc_dropdown("#trade-design", value="henson-tow-steered-wing")
+    _select(dash_duo, "#trade-design", "henson-tow-steered-wing")
     _check(dash_duo, "#trade-families", {"UD", "VAT"})
     _check(dash_duo, "#trade-layers", {"1"})
     _check(dash_duo, "#trade-constraints", {"strain"})
@@ -109,6 +168,7 @@ def test_trades_page_sweep_and_export(dash_duo, dash_app):
     assert [c.text for c in dash_duo.find_elements("#trade-table td[data-dash-column='n_layers']")] == ["1", "1"]
     headers = dash_duo.find_element("#trade-table").text
     assert "Total weight (lb)" in headers and "Time (s)" in headers
+    assert "Min buckling factor" in headers and "α per aero case (deg)" in headers
     weights = [float(c.text) for c in
                dash_duo.find_elements("#trade-table td[data-dash-column='weight_total_lb']")]
     assert all(100 < w < 1000 for w in weights) and abs(weights[0] - weights[1]) < 0.01 * weights[0]
@@ -156,7 +216,7 @@ def test_trades_page_sweep_and_export(dash_duo, dash_app):
     dash_duo.driver.save_screenshot(SCREENSHOT)
 
     # the 18-case preset in two processes, cancelled once the first cases are in
-    dash_duo.select_dcc_dropdown("#trade-preset", value="henson-table-6-3 (18 cases)")
+    _select(dash_duo, "#trade-preset", "henson-table-6-3 (18 cases)")
     dash_duo.wait_for_element("#trade-sweep-block.sweep-off", timeout=5)
     _set(dash_duo, "#trade-order", 6)
     _set(dash_duo, "#trade-processes", 2)
