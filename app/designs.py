@@ -1,19 +1,22 @@
 """The design page's inputs <-> wing design files, and the design's files and links.
 
-Pure functions, no Dash (unit-tested in tests/app/test_design_page.py):
+Pure functions, no Dash (unit-tested in tests/app/test_design_page.py and
+tests/app/test_design_sized_skins.py):
 
 * :data:`FIELDS` — the page's numeric inputs: label, unit, bounds, step;
 * :func:`values_from_design` — a wing design file -> ``(values, template)``: the input
   values and the *template*, the parts of the design the page has no inputs for
-  (materials, load cases, flight condition, twist, support, notes, ...), carried
-  unchanged into every design the page builds;
+  (materials, load cases, flight condition, twist, support, allowables, notes, ...),
+  carried unchanged into every design the page builds;
 * :func:`build_design` — ``(values, template)`` -> the wing design file the engine runs;
 * :func:`encode_design` / :func:`decode_design` — the shareable link's ``?d=`` token:
   URL-safe base64 (no padding) of the zlib-compressed canonical JSON (compact,
   key-sorted) of the design;
 * :func:`read_design_file` — an uploaded file (``dcc.Upload`` contents) -> design dict;
 * :func:`check_design` — the gate every outside design (preset, upload, link) passes:
-  a simple-planform wing the page can show exactly, valid for the engine.
+  a simple-planform wing the page can show exactly, valid for the engine;
+* :func:`sized_skins`, :func:`locked_keys`, :func:`editable_skins` — *kept skins*
+  (below).
 
 Errors: :class:`FormError` names the input (label and unit) of a bad value;
 :class:`DesignFileError` explains why a file or link cannot be loaded (the page keeps
@@ -27,6 +30,22 @@ type; skins of up to four layers at phi = 0, +45, -45, 90 from the reference tow
 theta(y) = theta0 + (theta1 - theta0) y / s, the ±45 share split equally, the 90 share
 the rest of 100 %, one total thickness per skin varying linearly from root to tip;
 upper and lower skins share the layers and may differ in theta0 / theta1.
+
+Kept skins.  Skins the inputs cannot show — thicknesses as Legendre coefficients (the
+optimiser's sized designs, ``engine.optimize.SizingProblem.sized_design``), +45 and -45
+layers of different thickness, ply shares varying over the span, upper and lower skins
+with different layers, layers with their own path or material, other ply angles — are
+not rejected: the template keeps them verbatim (``template["sized_skins"]``, see
+:func:`sized_skins`) and :func:`build_design` writes them back unchanged, so the saved
+file, the link and every rebuilt design carry exactly those skins while the planform,
+substructure, flight and analysis inputs stay editable.  The thickness and ply inputs
+(:data:`SKIN_THICKNESS_KEYS`) are then unused (the page disables them: :func:`locked_keys`);
+the skins' reference paths theta0 / theta1 stay editable unless a layer has its own
+path or an angle is outside the inputs' bounds.  :func:`editable_skins` gives the
+nearest root/tip form — each layer's thickness at mid-chord (xi = 0) of the root
+(eta = -1) and the tip (eta = 1), evaluated from its Legendre series by
+``engine.wing.legendre_field``, the ply shares those of their span mean — for the
+page's "Replace with editable skins".
 """
 from __future__ import annotations
 
@@ -51,7 +70,8 @@ __all__ = [
     "ply_percentages", "parse_positions", "encode_design", "decode_design",
     "read_design_file", "check_design", "design_filename", "geometry_of", "section_name",
     "structure_kind", "FLIGHT_KEYS", "CHOICE_KEYS", "FLIGHT_DEFAULTS", "flight_values",
-    "build_flight",
+    "build_flight", "SKIN_THICKNESS_KEYS", "ANGLE_KEYS", "sized_skins", "locked_keys",
+    "editable_skins", "sized_skins_summary", "replace_sized_skins",
 ]
 
 DEFAULT_PRESET = "henson-tow-steered-wing"
@@ -151,6 +171,10 @@ TOGGLE_KEYS = ("lower-same", "aeroelastic")
 ALL_KEYS = tuple(f.key for f in FIELDS) + TEXT_KEYS + TOGGLE_KEYS + CHOICE_KEYS
 
 PLY_PHIS = (0.0, 45.0, -45.0, 90.0)
+#: the inputs that set the skins' layer thicknesses (unused with kept skins)
+SKIN_THICKNESS_KEYS = ("p0", "p45", "t-root", "t-tip")
+#: the skins' reference paths (editable with kept skins unless the skins forbid it)
+ANGLE_KEYS = ("upper-theta0", "upper-theta1", "lower-theta0", "lower-theta1")
 _NACA = re.compile(r"^\s*(?:NACA[\s_-]*)?(\d{4})\s*$", re.IGNORECASE)
 _ALLOWED_AIRFOIL_KEYS = {"naca", "box", "tc"}
 
@@ -409,8 +433,7 @@ def _skin_values(skin: Mapping, where: str) -> tuple[dict, tuple]:
         if layer.get("theta0") is not None or layer.get("material") is not None:
             raise DesignFileError(f"{lw}: a layer with its own path or material; the page's "
                                   "layers follow the skin's path in the skin material")
-        phi = float(layer.get("phi", 0.0)) % 180.0  # a fibre direction: modulo 180 deg
-        phi = phi - 180.0 if phi > 90.0 else phi + 0.0
+        phi = _direction(layer.get("phi", 0.0))  # a fibre direction: modulo 180 deg
         if phi not in PLY_PHIS:
             raise DesignFileError(f"{lw}: phi = {phi:g} deg; the page's layers are at 0, +45, -45 "
                                   "and 90 deg from the path")
@@ -474,10 +497,13 @@ def _section_values(spec, where: str) -> tuple[str, float]:
 def values_from_design(design: Mapping) -> tuple[dict, dict]:
     """``(values, template)`` of a wing design file.
 
-    Raises :class:`DesignFileError` when the design uses something the inputs cannot
-    show (a cranked planform, airfoil files, per-layer paths, ply percentages that vary
-    over the span, ...) and ``engine.spec.SpecError`` when it is invalid.  The values
-    are not checked against the page's bounds (:func:`check_design` does that).
+    Raises :class:`DesignFileError` when the design uses something the page cannot
+    show (a cranked planform, airfoil files, a solid plate of Legendre thickness, ...)
+    and ``engine.spec.SpecError`` when it is invalid.  Skins the inputs cannot show
+    (Legendre thicknesses, per-layer paths, ply percentages that vary over the span,
+    ...) are kept verbatim in ``template["sized_skins"]`` (module docstring, "Kept
+    skins"); the thickness inputs then hold :func:`editable_skins`.  The values are not
+    checked against the page's bounds (:func:`check_design` does that).
     """
     d = _screen(design)
     canon = engine.spec.to_dict(engine.spec.from_dict(d))
@@ -506,6 +532,7 @@ def values_from_design(design: Mapping) -> tuple[dict, dict]:
         "probes": canon.get("probes", []),
         "quad_order": canon.get("quad_order"),
         "flight": canon.get("flight"),
+        "allowables": canon.get("allowables"),
     }
     # defaults for the inputs a kind does not use (kept so switching presets is smooth)
     values.update({"upper-theta0": 0, "upper-theta1": 0, "lower-theta0": 0, "lower-theta1": 0,
@@ -520,21 +547,29 @@ def values_from_design(design: Mapping) -> tuple[dict, dict]:
         skins = st["skins"]
         template["skin_material"] = skins["material"]
         upper = skins["upper"]
-        skin_vals, sig_u = _skin_values(upper, "structure.skins.upper")
-        values.update(skin_vals)
-        values.update({"upper-theta0": _r(upper["theta0"], 9), "upper-theta1": _r(upper["theta1"], 9)})
         lower = skins.get("lower", "upper")
+        values.update({"upper-theta0": _r(upper["theta0"], 9), "upper-theta1": _r(upper["theta1"], 9)})
         if lower == "upper":
             values.update({"lower-same": ["same"], "lower-theta0": values["upper-theta0"],
                            "lower-theta1": values["upper-theta1"]})
         else:
-            _, sig_l = _skin_values(lower, "structure.skins.lower")
-            if sig_l != sig_u:
-                raise DesignFileError("structure.skins.lower: its layers differ from the upper "
-                                      "skin's; the page's skins share the layers (only θ0, θ1 "
-                                      "may differ)")
             values.update({"lower-same": [], "lower-theta0": _r(lower["theta0"], 9),
                            "lower-theta1": _r(lower["theta1"], 9)})
+        try:
+            skin_vals, sig_u = _skin_values(upper, "structure.skins.upper")
+            if lower != "upper":
+                _, sig_l = _skin_values(lower, "structure.skins.lower")
+                if sig_l != sig_u:
+                    raise DesignFileError("structure.skins.lower: its layers differ from the "
+                                          "upper skin's; the page's skins share the layers (only "
+                                          "θ0, θ1 may differ)")
+        except DesignFileError as exc:
+            # skins the inputs cannot show: kept verbatim (see "Kept skins" above)
+            template["sized_skins"] = _keep_skins(d["structure"]["skins"], skins, str(exc))
+            # the (disabled) thickness inputs show the nearest editable skins
+            nearest = editable_skins(template)
+            skin_vals = {k: nearest[k] for k in SKIN_THICKNESS_KEYS}
+        values.update(skin_vals)
         if kind == "core":
             template["core_material"] = st["core"]["material"]
             if st.get("spars") or st.get("ribs"):
@@ -552,6 +587,191 @@ def values_from_design(design: Mapping) -> tuple[dict, dict]:
     template["spar_material"] = spar_mat
     template["rib_material"] = rib_mat
     return values, template
+
+
+# ------------------------------------------------------------------ kept skins
+
+def _json_copy(v: Any) -> Any:
+    """A deep copy in plain JSON types (what a dcc.Store gives back)."""
+    return json.loads(json.dumps(v, allow_nan=False))
+
+
+def _keep_skins(raw: Mapping, canon: Mapping, reason: str) -> dict:
+    """``template["sized_skins"]`` of skins the inputs cannot show.
+
+    ``raw`` is the design's own ``structure.skins`` (kept verbatim: ``upper`` and, if
+    present, ``lower``; the material is the template's ``skin_material``), ``canon`` the
+    engine's canonical form of it (``engine.spec.to_dict``).  Besides the skins it
+    records the canonical reference paths (``angles``), whether the angle inputs may
+    change them (``angles_editable``), why the inputs cannot show the skins
+    (``reason``) and a one-line description (``summary``).
+    """
+    kept: dict[str, Any] = {"upper": _json_copy(raw["upper"])}
+    if "lower" in raw:
+        kept["lower"] = _json_copy(raw["lower"])
+    lower = canon.get("lower", "upper")
+    angles = {"upper": [float(canon["upper"]["theta0"]), float(canon["upper"]["theta1"])],
+              "lower": None if lower == "upper" else [float(lower["theta0"]),
+                                                      float(lower["theta1"])]}
+    skins = [canon["upper"]] + ([] if lower == "upper" else [lower])
+    own_path = any(ly.get("theta0") is not None for sk in skins for ly in sk["layers"])
+    in_bounds = all(FIELD[f"upper-{k}"].lo <= a <= FIELD[f"upper-{k}"].hi
+                    for pair in angles.values() if pair for k, a in zip(("theta0", "theta1"), pair))
+    kept.update({
+        "angles": angles,
+        "angles_editable": bool(in_bounds and not own_path),
+        "angles_note": ("" if in_bounds and not own_path else
+                        "a layer has its own fibre path" if own_path else
+                        "a reference path angle is outside the inputs' range"),
+        "reason": reason,
+        "summary": _describe_skins(canon),
+        "canonical": _json_copy({"upper": canon["upper"], "lower": lower}),
+    })
+    return kept
+
+
+def _describe_skins(canon: Mapping) -> str:
+    """A one-line human description of canonical skins."""
+    lower = canon.get("lower", "upper")
+    parts = []
+    pairs = [("upper", canon["upper"]), ("lower", lower)]
+    if lower == "upper" or lower == canon["upper"]:
+        pairs = [("upper and lower", canon["upper"])]
+    for name, sk in pairs:
+        phis = ", ".join(f"{float(ly.get('phi', 0)):+g}°".replace("+0°", "0°")
+                         for ly in sk["layers"])
+        laws = set()
+        for ly in sk["layers"]:
+            t = ly["thickness"]
+            if t.get("coefficients") is not None:
+                m = t["coefficients"][0]
+                laws.add(f"{len(m)}×{len(m[0])} Legendre coefficients")
+            else:
+                laws.add("root/tip")
+        parts.append(f"{name}: {len(sk['layers'])} layer{'s' if len(sk['layers']) != 1 else ''} "
+                     f"({phis}), {' and '.join(sorted(laws))}, "
+                     f"θ {float(sk['theta0']):.4g}° → {float(sk['theta1']):.4g}°")
+    return "; ".join(parts)
+
+
+def sized_skins(template: Mapping | None) -> dict | None:
+    """The kept skins of a template (None: the inputs set the skins)."""
+    kept = (template or {}).get("sized_skins")
+    return kept if isinstance(kept, Mapping) and kept.get("upper") is not None else None
+
+
+def sized_skins_summary(template: Mapping | None) -> str:
+    """The kept skins' description (empty without kept skins)."""
+    kept = sized_skins(template)
+    return "" if kept is None else str(kept.get("summary") or "")
+
+
+def locked_keys(template: Mapping | None) -> tuple[str, ...]:
+    """The inputs the page disables for a template: the thickness and ply inputs with
+    kept skins, and the path angles too when the kept skins do not allow editing them."""
+    kept = sized_skins(template)
+    if kept is None:
+        return ()
+    return SKIN_THICKNESS_KEYS + (() if kept.get("angles_editable") else ANGLE_KEYS)
+
+
+def replace_sized_skins(template: Mapping) -> tuple[dict, dict, list[str]]:
+    """``(values, template, notes)`` of "Replace with editable skins": the inputs of
+    :func:`editable_skins` (thicknesses, ply shares, path angles), the template without
+    the kept skins (the inputs set the skins again) and what the conversion lost."""
+    values = editable_skins(template)
+    notes = values.pop("notes")
+    return values, {k: v for k, v in template.items() if k != "sized_skins"}, notes
+
+
+def _direction(phi: Any) -> float:
+    """A fibre direction in (-90, 90] (directions are modulo 180 deg)."""
+    phi = float(phi) % 180.0
+    return phi - 180.0 if phi > 90.0 else phi + 0.0
+
+
+def _nearest_ply(phi: float) -> float:
+    """The page's layer direction (0, +45, -45, 90) nearest a fibre direction (mod 180°)."""
+    def gap(a, b):
+        d = (a - b) % 180.0
+        return min(d, 180.0 - d)
+    return min(PLY_PHIS, key=lambda p: gap(float(phi), p))
+
+
+def editable_skins(template: Mapping) -> dict:
+    """The nearest inputs (``p0``, ``p45``, ``t-root``, ``t-tip`` and the path angles)
+    of a template's kept skins, for "Replace with editable skins".
+
+    Each layer's thickness at the root and the tip is the engine's evaluation of its
+    thickness law at mid-chord: ``engine.wing.legendre_field(c, 0, -1)`` and
+    ``(c, 0, 1)`` with ``c`` the layer's coefficients (of the first segment; a root/tip
+    law through ``engine.wing.thickness_coefficients``), negative values taken as 0.
+    Layers are summed per page direction (:func:`_nearest_ply`), the upper and an own
+    lower skin averaged (the page's skins share the layers).  ``t-root`` / ``t-tip`` are
+    the totals, the ply shares those of the span mean (root + tip); everything clipped
+    to the inputs' bounds.  The dict also carries ``"notes"``: what the conversion lost.
+    """
+    import numpy as np
+
+    from engine.wing import legendre_field, thickness_coefficients
+
+    kept = sized_skins(template)
+    if kept is None:
+        raise ValueError("the template has no kept skins")
+    canon = kept["canonical"]
+    skins = [canon["upper"]] + ([] if canon.get("lower", "upper") == "upper" else [canon["lower"]])
+    root = {p: 0.0 for p in PLY_PHIS}
+    tip = {p: 0.0 for p in PLY_PHIS}
+    notes = []
+    for sk in skins:
+        for ly in sk["layers"]:
+            t = ly["thickness"]
+            if t.get("coefficients") is not None:
+                c = np.array(t["coefficients"][0], float)
+            else:
+                c = thickness_coefficients(float(t["root"]), float(t["tip"]))
+            t_r, t_t = (float(v) for v in legendre_field(c, [0.0, 0.0], [-1.0, 1.0]))
+            if min(t_r, t_t) < 0:
+                notes.append("a negative end thickness taken as 0")
+            phi = _direction(ly.get("phi", 0.0))
+            p = _nearest_ply(phi)
+            if phi not in PLY_PHIS:
+                notes.append(f"a {phi:g}° layer counted as {p:+g}°")
+            if ly.get("theta0") is not None:
+                notes.append("layers with their own path take the skin's path")
+            if ly.get("material") is not None:
+                notes.append("layers with their own material take the skin material")
+            root[p] += max(t_r, 0.0) / len(skins)
+            tip[p] += max(t_t, 0.0) / len(skins)
+    t_root, t_tip = sum(root.values()), sum(tip.values())
+    mean = t_root + t_tip
+    if mean <= 0:
+        raise ValueError("the kept skins have no thickness at the root or tip")
+    pct = {p: 100.0 * (root[p] + tip[p]) / mean for p in PLY_PHIS}
+    p0 = round(pct[0.0], 2)
+    p45 = min(round(pct[45.0] + pct[-45.0], 2), round(100.0 - p0, 2))
+
+    def clip(key, v):
+        f = FIELD[key]
+        if v < f.lo or v > f.hi:
+            notes.append(f"{f.label.lower()} {v:.4g} {f.unit} clipped to the input's range")
+        return _r(min(max(v, f.lo), f.hi), 9)
+
+    values: dict[str, Any] = {"p0": _r(p0), "p45": _r(p45),
+                              "t-root": clip("t-root", round(t_root, 6)),
+                              "t-tip": clip("t-tip", round(t_tip, 6))}
+    angles = kept["angles"]
+    values.update({"upper-theta0": clip("upper-theta0", angles["upper"][0]),
+                   "upper-theta1": clip("upper-theta1", angles["upper"][1])})
+    lower = angles.get("lower") or angles["upper"]
+    values.update({"lower-theta0": clip("lower-theta0", lower[0]),
+                   "lower-theta1": clip("lower-theta1", lower[1])})
+    if abs(pct[45.0] - pct[-45.0]) > 1e-6:
+        notes.append("+45 and -45 layers averaged")
+    if len(skins) > 1 and skins[0]["layers"] != skins[1]["layers"]:
+        notes.append("upper and lower layers averaged")
+    values["notes"] = list(dict.fromkeys(notes))
+    return values
 
 
 # ---------------------------------------------------------------- values -> design
@@ -587,12 +807,16 @@ def build_design(values: Mapping, template: Mapping) -> dict:
             "tip": _airfoil_spec(values.get("airfoil-tip"), n["tc-tip"], "Tip section (NACA)"),
         },
     }
-    t_root, t_tip = _number(values, "t-root"), _number(values, "t-tip")
     structure: dict[str, Any] = {"kind": kind}
+    kept = sized_skins(template) if kind != "solid" else None
     if kind == "solid":
+        t_root, t_tip = _number(values, "t-root"), _number(values, "t-tip")
         structure["solid"] = {"material": template.get("solid_material") or _ALUMINIUM,
                               "thickness": {"root": t_root, "tip": t_tip}}
+    elif kept is not None:
+        structure["skins"] = _kept_skins_of(values, template, kept)
     else:
+        t_root, t_tip = _number(values, "t-root"), _number(values, "t-tip")
         pct = ply_percentages(_number(values, "p0"), _number(values, "p45"))
         # layer thicknesses to 1e-6 in (far below a ply): percentages typed to 4
         # decimals (33.3333 %) then give back the thicknesses of a design file exactly
@@ -609,6 +833,7 @@ def build_design(values: Mapping, template: Mapping) -> dict:
                               "theta1": _number(values, "lower-theta1"),
                               "layers": copy.deepcopy(layers)}
         structure["skins"] = skins
+    if kind != "solid":
         if kind == "core":
             structure["core"] = {"material": template.get("core_material")}
         if kind == "builtup":
@@ -651,7 +876,30 @@ def build_design(values: Mapping, template: Mapping) -> dict:
         design["support"] = template["support"]
     if flight is not None:
         design["flight"] = flight
+    if template.get("allowables") is not None:
+        design["allowables"] = copy.deepcopy(template["allowables"])
     return design
+
+
+def _kept_skins_of(values: Mapping, template: Mapping, kept: Mapping) -> dict:
+    """The design's ``structure.skins`` from kept skins: verbatim, but for the reference
+    paths when the angle inputs may change them and differ from the kept angles (a skin
+    whose angles are unchanged stays exactly as it was)."""
+    skins: dict[str, Any] = {"material": template.get("skin_material"),
+                             "upper": copy.deepcopy(kept["upper"])}
+    if "lower" in kept:
+        skins["lower"] = copy.deepcopy(kept["lower"])
+    if not kept.get("angles_editable"):
+        return skins
+    angles = kept.get("angles") or {}
+    for name in ("upper", "lower"):
+        skin, old = skins.get(name), angles.get(name)
+        if not isinstance(skin, dict) or not old:
+            continue
+        new = [_number(values, f"{name}-theta0"), _number(values, f"{name}-theta1")]
+        if any(float(n) != float(_r(o, 9)) for n, o in zip(new, old)):
+            skin["theta0"], skin["theta1"] = new
+    return skins
 
 
 def geometry_of(design: Mapping) -> dict:
@@ -661,7 +909,10 @@ def geometry_of(design: Mapping) -> dict:
     skins = st.get("skins") or {}
 
     def path(skin):
-        return None if not isinstance(skin, Mapping) else [skin.get("theta0"), skin.get("theta1")]
+        if not isinstance(skin, Mapping):
+            return None
+        theta0 = skin.get("theta0", 0.0)
+        return [theta0, skin.get("theta1", theta0)]
 
     def member(m):
         return {"count": m.get("count"), "positions": m.get("positions")} if m else None
@@ -682,7 +933,7 @@ def check_design(design: Any) -> tuple[dict, dict, dict]:
     """``(design, values, template)`` of an outside design (preset, upload, link).
 
     The returned design is the one the page builds from the values (equal to the input
-    up to the rounding of the percentages).  Raises :class:`DesignFileError` with a
+    up to the rounding of the percentages; kept skins exactly as given).  Raises :class:`DesignFileError` with a
     message for the user (invalid for the engine, or not representable by the page,
     or outside the page's bounds).
     """

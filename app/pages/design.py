@@ -17,6 +17,20 @@ link ``/design?d=<token>`` (:func:`app.designs.encode_design`; a damaged one sho
 message and the default design) or ``/design?preset=<name>``; ``design-save`` downloads
 the current design file.
 
+Sized skins: a design whose skins the root/tip and ply-percentage inputs cannot show
+(the Optimise page's sized designs with Legendre-coefficient thicknesses, +45 ≠ −45,
+...) loads with its skins kept verbatim in the template store (``design-template``, see
+"Kept skins" in :mod:`app.designs`).  The skin card then shows the badge
+``design-sized-skins`` ("Sized skins from the design file / optimiser — thickness
+controls disabled"), the thickness and ply inputs and the "Lower skin = upper skin" box
+are disabled (they show the nearest editable skins; the kept skins say whether the
+lower skin is its own), and the fibre-angle inputs stay editable (they set the kept
+skins' reference paths) unless the skins forbid it (layers with their own paths,
+angles outside the inputs' range: then disabled too, and the badge says why).  Every other input rebuilds the design with the kept skins, so
+the figures, the saved file and the link carry the sized wing.  ``design-sized-replace``
+("Replace with editable skins") puts the nearest root/tip skins in the inputs
+(:func:`app.designs.replace_sized_skins`) and enables them again.
+
 Stable element ids (tests and docs rely on them): ``design-semispan``,
 ``design-semispan-input``, ``design-sweep``, ``design-sweep-input``, ``design-nspars``,
 ``design-nribs``, ``design-preset``, ``design-order``, ``design-error``,
@@ -24,7 +38,9 @@ Stable element ids (tests and docs rely on them): ``design-semispan``,
 ``design-weight-fig``, ``design-static-fig``, ``design-modes-table``, ``design-save``,
 ``design-upload``, ``design-share-url``, ``design-status``, ``design-mach``,
 ``design-aeroelastic``, ``design-lift-fig``, ``design-margin-fig``, ``design-margin-case``,
-``design-margin-layer``, ``design-buckling-fig``, ``design-buckling-skin``; every input is
+``design-margin-layer``, ``design-buckling-fig``, ``design-buckling-skin``,
+``design-weight-total``, ``design-weight-skins``, ``design-sized-skins``,
+``design-sized-title``, ``design-sized-summary``, ``design-sized-replace``; every input is
 ``design-<key>`` (its slider) and ``design-<key>-input`` (the typed entry) for the keys
 of :data:`app.designs.FIELDS`.
 """
@@ -97,7 +113,8 @@ def _num(id_: str, value, f: D.Field, **kw) -> dcc.Input:
                      debounce=True, className="num-input", **kw)
 
 
-def _slider_field(key: str, values: dict, *, label_id: str | None = None) -> html.Div:
+def _slider_field(key: str, values: dict, *, label_id: str | None = None,
+                  disabled: bool = False) -> html.Div:
     f = D.FIELD[key]
     return html.Div(className="field", children=[
         _label(f.label, f.unit, for_id=f.input_id, id_=label_id),
@@ -105,10 +122,56 @@ def _slider_field(key: str, values: dict, *, label_id: str | None = None) -> htm
             dcc.Slider(id=f.slider_id, min=f.lo, max=f.hi, step=f.step,
                        value=_clamp(f, values.get(key)), updatemode="mouseup",
                        allow_direct_input=False, className="design-slider",
-                       marks={f.lo: _fmt_bound(f.lo), f.hi: _fmt_bound(f.hi)}),
-            _num(f.input_id, values.get(key), f),
+                       marks={f.lo: _fmt_bound(f.lo), f.hi: _fmt_bound(f.hi)},
+                       disabled=disabled),
+            _num(f.input_id, values.get(key), f, disabled=disabled),
         ]),
     ])
+
+
+SIZED_TITLE = "Sized skins from the design file / optimiser — thickness controls disabled"
+#: the inputs that kept skins may disable (their sliders and typed entries)
+LOCKABLE_KEYS = D.SKIN_THICKNESS_KEYS + D.ANGLE_KEYS
+LOWER_SAME_LABEL = "Lower skin = upper skin"
+
+
+def _lower_same_options(locked: bool) -> list[dict]:
+    return [{"label": LOWER_SAME_LABEL, "value": "same", "disabled": locked}]
+
+
+def sized_skins_note(template: dict | None) -> list:
+    """The text of the kept-skins badge: the skins, why the inputs cannot show them and
+    whether the fibre angles stay editable."""
+    kept = D.sized_skins(template)
+    if kept is None:
+        return []
+    if kept.get("angles_editable"):
+        angles = ("The fibre angles θ0, θ1 stay editable: they set the kept skins' reference "
+                  "paths. The thickness and ply inputs show the nearest editable skins (unused).")
+    else:
+        angles = (f"The fibre angles are disabled too ({kept.get('angles_note')}). The thickness "
+                  "and ply inputs show the nearest editable skins (unused).")
+    return [html.Div(kept.get("summary") or "", id="design-sized-summary", className="sized-summary"),
+            html.Div(f"Not editable here: {kept.get('reason')}", className="sized-reason"),
+            html.Div(angles, className="sized-angles")]
+
+
+def _sized_block(template: dict | None) -> html.Div:
+    """The kept-skins badge of the skin card, with "Replace with editable skins"."""
+    kept = D.sized_skins(template)
+    return html.Div(id="design-sized-skins", hidden=kept is None, children=html.Div(
+        className="warning-badge sized-badge", role="status", children=[
+            html.Span("sized skins", className="badge-label"),
+            html.Div(className="sized-body", children=[
+                html.Strong(SIZED_TITLE, id="design-sized-title"),
+                html.Div(id="design-sized-note", children=sized_skins_note(template)),
+                html.Button("Replace with editable skins", id="design-sized-replace", n_clicks=0,
+                            className="button button-small", style={"marginTop": "0.4rem"},
+                            title=("Root and tip thicknesses: each layer's thickness at mid-chord "
+                                   "of the root and the tip (the engine's Legendre evaluation); "
+                                   "ply shares of their span mean")),
+            ]),
+        ]))
 
 
 def _plain_field(key: str, values: dict, label: str | None = None) -> html.Div:
@@ -161,6 +224,11 @@ def _stat(label: str, value, detail="", id_: str | None = None) -> html.Div:
 
 
 def _form(values: dict, template: dict, preset: str | None) -> html.Div:
+    locked = set(D.locked_keys(template))
+
+    def slider(key, **kw):
+        return _slider_field(key, values, disabled=key in locked, **kw)
+
     options = [{"label": name if reason is None else f"{name} (not editable here)",
                 "value": name, "disabled": reason is not None, "title": reason or name}
                for name, reason in D.preset_options()]
@@ -225,28 +293,29 @@ def _form(values: dict, template: dict, preset: str | None) -> html.Div:
               ]),
               html.P(id="design-members-note", className="hint", hidden=True)),
         _card("Skin laminate",
+              _sized_block(template),
               html.Div(id="design-skins-block", children=[
                   html.P(className="hint", children=(
                       "Reference tow path θ(y) = θ0 + (θ1 − θ0) y/s, from +y towards the "
                       "leading edge; layers at 0, +45, −45 and 90° from it.")),
-                  _slider_field("upper-theta0", values),
-                  _slider_field("upper-theta1", values),
+                  slider("upper-theta0"),
+                  slider("upper-theta1"),
                   dcc.Checklist(id="design-lower-same", className="checklist",
-                                options=[{"label": "Lower skin = upper skin", "value": "same"}],
+                                options=_lower_same_options(bool(locked)),
                                 value=values.get("lower-same") or []),
                   html.Div(id="design-lower-block", children=[
-                      _slider_field("lower-theta0", values),
-                      _slider_field("lower-theta1", values),
+                      slider("lower-theta0"),
+                      slider("lower-theta1"),
                   ]),
-                  _slider_field("p0", values),
-                  _slider_field("p45", values),
+                  slider("p0"),
+                  slider("p45"),
                   html.Div(className="field p90", children=[
                       _label("90° plies (the rest of 100 %)", "%"),
                       html.Div(id="design-p90", className="computed"),
                   ]),
               ]),
-              _slider_field("t-root", values, label_id="design-t-root-label"),
-              _slider_field("t-tip", values, label_id="design-t-tip-label"),
+              slider("t-root", label_id="design-t-root-label"),
+              slider("t-tip", label_id="design-t-tip-label"),
               title_id="design-skins-title"),
         _card("Analysis",
               _slider_field("order", values),
@@ -424,6 +493,10 @@ def status(result: dict, from_cache: bool, design: dict) -> list:
     if w is not None:
         stats.append(_stat("Weight (half wing)", f"{_f(w, 5)} lb", "skins, spars, ribs, core",
                            "design-weight-total"))
+    w_skins = (result.get("weight") or {}).get("skins")
+    if w_skins:
+        stats.append(_stat("Skin weight", f"{_f(w_skins, 5)} lb", "upper and lower skins",
+                           "design-weight-skins"))
     if freqs:
         stats.append(_stat("First mode", f"{_f(freqs[0], 5)} Hz", labels[0] if labels else "",
                            "design-f1"))
@@ -734,6 +807,9 @@ def load_design(preset, contents, filename):
                     message_hidden=False, message_class="alert load-alert", preset=no_update,
                     contents=None if trigger == "design-upload" else no_update)
     note = [html.Strong(label + ": "), html.Span(values.get("name", ""))]
+    if D.sized_skins(template) is not None:
+        note.append(html.Span(" — its sized skins are kept as they are (thickness controls "
+                              "disabled).", className="alert-note"))
     return dict(values={k: values.get(k) for k in VALUE_IDS}, template=template, message=note,
                 message_hidden=False, message_class="notice", preset=shown,
                 contents=None if trigger == "design-upload" else no_update)
@@ -763,6 +839,58 @@ def show_structure_kind(template):
                 "Structure: skins on a full-depth core (from the preset or file).", "Skin laminate")
     return (False, True, "", False, D.FIELD["t-root"].label, D.FIELD["t-tip"].label,
             "Structure: built up — skins, spars and ribs.", "Skin laminate")
+
+
+_LOCK_OUTPUTS = [Output(D.FIELD[k].slider_id, "disabled") for k in LOCKABLE_KEYS] + \
+    [Output(D.FIELD[k].input_id, "disabled") for k in LOCKABLE_KEYS]
+
+
+@callback(
+    Output("design-sized-skins", "hidden"),
+    Output("design-sized-note", "children"),
+    Output("design-lower-same", "options"),
+    *_LOCK_OUTPUTS,
+    Input("design-template", "data"),
+)
+def show_sized_skins(template):
+    """The kept-skins badge and the inputs it disables (from the design's template)."""
+    locked = set(D.locked_keys(template))
+    flags = [k in locked for k in LOCKABLE_KEYS]
+    return (D.sized_skins(template) is None, sized_skins_note(template),
+            _lower_same_options(bool(locked)), *flags, *flags)
+
+
+_REPLACE_KEYS = D.SKIN_THICKNESS_KEYS + D.ANGLE_KEYS
+
+
+@callback(
+    Output("design-template", "data", allow_duplicate=True),
+    *[Output(VALUE_IDS[k], "value", allow_duplicate=True) for k in _REPLACE_KEYS],
+    Output("design-load-message", "children", allow_duplicate=True),
+    Output("design-load-message", "hidden", allow_duplicate=True),
+    Output("design-load-message", "className", allow_duplicate=True),
+    Input("design-sized-replace", "n_clicks"),
+    State("design-template", "data"),
+    prevent_initial_call=True,
+)
+def replace_sized_skins(n_clicks, template):
+    """"Replace with editable skins": the nearest root/tip skins in the inputs (each
+    layer at mid-chord of the root and the tip, :func:`app.designs.editable_skins`), the
+    kept skins dropped from the template, so the inputs set the skins again."""
+    if not n_clicks or D.sized_skins(template) is None:
+        raise dash.exceptions.PreventUpdate
+    try:
+        values, template, notes = D.replace_sized_skins(template)
+    except ValueError as exc:
+        return (no_update, *[no_update] * len(_REPLACE_KEYS),
+                [html.Strong("Could not replace the sized skins: "), html.Span(_sentence(exc))],
+                False, "alert load-alert")
+    lost = f" ({'; '.join(notes)})" if notes else ""
+    message = [html.Strong("Editable skins: "), html.Span(
+        f"root {values['t-root']:g} in, tip {values['t-tip']:g} in — each layer at mid-chord of "
+        f"the root and the tip; 0° {values['p0']:g} %, ±45° {values['p45']:g} % of their span "
+        f"mean{lost}. Chordwise and higher-order thickness variation is dropped.")]
+    return (template, *[values[k] for k in _REPLACE_KEYS], message, False, "notice")
 
 
 @callback(

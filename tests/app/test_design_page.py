@@ -1,5 +1,7 @@
 """The wing design page: inputs -> design file (app.designs), the shareable link, the
-figures, and the real app in headless Chromium against the real engine.
+figures, and the real app in headless Chromium against the real engine.  (Designs with
+skins the inputs cannot show — the Optimise page's sized designs — are tested in
+tests/app/test_design_sized_skins.py.)
 
 Physics the page must not distort, checked in the browser: the first frequency the
 page shows for a preset is the engine's own (to the 5 significant digits printed), and
@@ -205,10 +207,12 @@ def test_uploaded_files_bad_json_spec_errors_and_unsupported_features():
     bad["planform"]["semispan"] = -5
     with pytest.raises(D.DesignFileError, match="invalid design"):
         D.check_design(bad)
+    # skins the inputs cannot show are kept as they are (tests/app/test_design_sized_skins.py)
     steered = D.default_design()
     steered["structure"]["skins"]["upper"]["layers"][0].update({"theta0": 0, "theta1": 10})
-    with pytest.raises(D.DesignFileError, match="its own path"):
-        D.check_design(steered)
+    kept, _values, template = D.check_design(steered)
+    assert kept["structure"]["skins"]["upper"] == steered["structure"]["skins"]["upper"]
+    assert "its own path" in D.sized_skins(template)["reason"]
     afile = D.default_design()
     afile["planform"]["airfoils"]["root"] = {"file": "/etc/passwd"}
     with pytest.raises(D.DesignFileError, match="no airfoil files"):
