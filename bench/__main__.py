@@ -54,7 +54,8 @@ def bench_plate(repeat: int):
 
 def bench_wing(repeat: int):
     """Tow-steered built-up wing (5 spars, 10 ribs, 4 steered layers per skin):
-    assembly + static (2 load cases) + 10 modes, in-process, per order."""
+    assembly + static (2 load cases) + 10 modes, and the strain and panel-buckling
+    margins of the static cases, in-process, per order (total = all of it)."""
     from engine import spec
     from engine.presets import load_design
     from engine.wing_analysis import analyze
@@ -67,7 +68,7 @@ def bench_wing(repeat: int):
         r = analyze(w)
         rows.append({"case": f"tow-steered wing order {order}", "dof": r["dof"], "total_s": med,
                      "assembly_s": r["timings_s"]["assembly"], "modes_s": r["timings_s"]["modes"],
-                     "static_s": r["timings_s"]["static"]})
+                     "static_s": r["timings_s"]["static"], "margins_s": r["timings_s"].get("margins", 0.0)})
     return rows
 
 
@@ -152,10 +153,10 @@ def main(argv=None):
         print(f"{r['case']:34s} {r['dof']:5d} {r['assembly_s']:9.4f} {r['prebuckling+buckling_s']:9.4f} "
               f"{r['modes10_s']:9.4f} {r['assembly+buckling_s']:9.4f}")
     print()
-    print(f"{'case':34s} {'DOF':>5s} {'total':>9s} {'assembly':>9s} {'10 modes':>9s} {'static':>9s}  (s)")
+    print(f"{'case':34s} {'DOF':>5s} {'total':>9s} {'assembly':>9s} {'10 modes':>9s} {'static':>9s} {'margins':>9s}  (s)")
     for r in wing:
         print(f"{r['case']:34s} {r['dof']:5d} {r['total_s']:9.4f} {r['assembly_s']:9.4f} "
-              f"{r['modes_s']:9.4f} {r['static_s']:9.4f}")
+              f"{r['modes_s']:9.4f} {r['static_s']:9.4f} {r['margins_s']:9.4f}")
     print()
     for r in aero + opt:
         print("  " + ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in r.items()))

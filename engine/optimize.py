@@ -83,6 +83,9 @@ class SizingOptions:
     maxiter: int = 100
     ftol: float = 1e-6
     restarts: int = 2                           # SLSQP restarts after a failed subproblem / line search
+    aggregate: str = "none"                     # "none": every point constraint; "ks": one KS value per type
+    aggregate_types: tuple = ("strain", "buckling")
+    ks_rho: float = 50.0                        # KS draw-down: KS - max g <= ln(n) / rho
 
     def __post_init__(self):
         if self.family not in FAMILIES:
@@ -101,6 +104,10 @@ class SizingOptions:
             raise ValueError(f"theta_bounds must be (low, high) with low < high, got {self.theta_bounds}")
         if self.t_min is not None and not self.t_min > 0:
             raise ValueError(f"t_min must be > 0 in, got {self.t_min}")
+        if self.aggregate not in ("none", "ks"):
+            raise ValueError(f"aggregate must be 'none' or 'ks', got {self.aggregate!r}")
+        if not self.ks_rho > 0:
+            raise ValueError(f"ks_rho must be > 0, got {self.ks_rho}")
         if not (isinstance(self.restarts, int) and self.restarts >= 0):
             raise ValueError(f"restarts must be a whole number >= 0, got {self.restarts!r}")
         if self.ply_drop is not None and not self.ply_drop > 0:
@@ -706,12 +713,34 @@ class SizingProblem:
             names.append(("curvature", len(gc)))
             if grad:
                 dg_parts.append(np.array(dgc))
+        out["true_max"] = {nm: float(np.max(gp)) if len(gp) else None for (nm, _), gp in zip(names, g_parts)}
+        if o.aggregate == "ks":
+            g_parts, dg_parts, names = self._aggregate(g_parts, dg_parts if grad else None, names)
         out["g"] = np.concatenate(g_parts) if g_parts else np.zeros(0)
         out["dg"] = np.vstack(dg_parts) if (grad and dg_parts) else np.zeros((0, self.nx))
         out["names"] = names
         out["q"] = self.cons.expand(Qr)
         self._cache_x, self._cache = x.copy(), out
         return out
+
+    def _aggregate(self, g_parts, dg_parts, names):
+        """Each group of point constraints named in `aggregate_types` becomes one
+        Kreisselmeier-Steinhauser value KS = g_max + ln(sum exp(rho (g - g_max))) / rho,
+        max g <= KS <= max g + ln(n) / rho (conservative), with its exact gradient."""
+        o = self.opts
+        G, DG, N = [], [] if dg_parts is not None else None, []
+        for i, ((nm, n), gp) in enumerate(zip(names, g_parts)):
+            if nm in o.aggregate_types and n > 1:
+                G.append(np.array([CN.ks(gp, o.ks_rho)]))
+                if DG is not None:
+                    DG.append(CN.ks_gradient(gp, dg_parts[i], o.ks_rho)[None, :])
+                N.append((nm, 1))
+            else:
+                G.append(gp)
+                if DG is not None:
+                    DG.append(dg_parts[i])
+                N.append((nm, n))
+        return G, DG, N
 
     def _angle_sensitivity(self, surf, y):
         """d(layer angle)/d(angle variable) at spanwise y, for each angle variable."""
@@ -945,6 +974,9 @@ def optimize(design, options: SizingOptions | None = None, callback=None, x0=Non
 
 
 def _max_by_type(r) -> dict:
+    """The true maximum of each constraint type (not its KS aggregate)."""
+    if r.get("true_max"):
+        return dict(r["true_max"])
     out, k = {}, 0
     for name, n in r["names"]:
         out[name] = float(np.max(r["g"][k:k + n])) if n else None

@@ -109,3 +109,34 @@ def test_panel_buckling_sensitivities_match_differences(loads):
         num = (p.evaluate(x + e, grad=False)["g"][k] - p.evaluate(x - e, grad=False)["g"][k]) / (2 * h)
         tol = 1e-4 if j < p.n_t else 1e-3
         assert r["dg"][k, j] == pytest.approx(num, rel=tol, abs=1e-7), (loads, j)
+
+
+def test_ks_aggregation_is_conservative_with_exact_gradients():
+    """KS per constraint type (strain, buckling): max g <= KS <= max g + ln(n)/rho
+    (Kreisselmeier & Steinhauser 1979), the gradient against central differences, the
+    true maxima still reported, and the aggregated optimum no lighter than the
+    point-constraint one (KS is conservative) and within 5 % of it at rho = 50."""
+    d = load_design("business-jet")
+    d["order"] = 5
+    kw = dict(family="VAT", n_layers=4, nt=(2, 2), check_points=(3, 4), load_factors=(2.5, -1.0),
+              use_design_loads=False, curvature=False, maxiter=100)
+    p0 = SizingProblem(d, SizingOptions(**kw))
+    pk = SizingProblem(d, SizingOptions(aggregate="ks", **kw))
+    x = p0.initial_x()
+    r0, rk = p0.evaluate(x), pk.evaluate(x)
+    n = dict(r0["names"])["strain"]
+    assert dict(rk["names"])["strain"] == 1
+    gmax = r0["g"].max()
+    assert gmax <= rk["g"][0] <= gmax + np.log(n) / 50.0
+    assert rk["true_max"]["strain"] == pytest.approx(gmax)
+    for j in (0, 5, pk.nx - 1):
+        h = 2e-5 if j < pk.n_t else 1e-3
+        e = np.zeros(pk.nx)
+        e[j] = h
+        num = (pk.evaluate(x + e, grad=False)["g"][0] - pk.evaluate(x - e, grad=False)["g"][0]) / (2 * h)
+        assert rk["dg"][0, j] == pytest.approx(num, rel=1e-4 if j < pk.n_t else 1e-3)
+    a = optimize(d, SizingOptions(**kw))
+    b = optimize(d, SizingOptions(aggregate="ks", **kw))
+    assert a.converged and b.converged
+    assert a.weight * 0.999 <= b.weight <= 1.05 * a.weight
+    assert b.constraints["max"]["strain"] <= 1e-4 and "strain" in b.active
