@@ -92,8 +92,8 @@ def wing_presets() -> list[str]:
     return D.wing_presets()
 
 
-def parse_load_factors(text) -> tuple[float, ...]:
-    """``"2.5, -1"`` -> ``(2.5, -1.0)``; empty -> ``()``; :class:`FormError` otherwise."""
+def _parse_list(text, what: str, unit: str, ok, bound: str) -> tuple[float, ...]:
+    """Comma- or semicolon-separated numbers; each must pass ``ok``; empty -> ``()``."""
     if text is None or not str(text).strip():
         return ()
     out = []
@@ -102,32 +102,25 @@ def parse_load_factors(text) -> tuple[float, ...]:
         if not part:
             continue
         try:
-            n = float(part)
+            v = float(part)
         except ValueError:
-            raise FormError(f"load factor {part!r} is not a number") from None
-        if not math.isfinite(n) or n == 0 or abs(n) > 20:
-            raise FormError(f"load factors must be non-zero and within ±20 g, got {part!r}")
-        out.append(n)
+            raise FormError(f"{what} {part!r} is not a number{unit}") from None
+        if not math.isfinite(v) or not ok(v):
+            raise FormError(f"{bound}, got {part!r}")
+        out.append(v)
     return tuple(out)
+
+
+def parse_load_factors(text) -> tuple[float, ...]:
+    """``"2.5, -1"`` -> ``(2.5, -1.0)``; empty -> ``()``; :class:`FormError` otherwise."""
+    return _parse_list(text, "load factor", "", lambda n: n != 0 and abs(n) <= 20,
+                       "load factors must be non-zero and within ±20 g")
 
 
 def parse_angles(text) -> tuple[float, ...]:
     """``"2, 4"`` -> ``(2.0, 4.0)`` (deg); empty -> ``()``; :class:`FormError` otherwise."""
-    if text is None or not str(text).strip():
-        return ()
-    out = []
-    for part in str(text).replace(";", ",").split(","):
-        part = part.strip()
-        if not part:
-            continue
-        try:
-            a = float(part)
-        except ValueError:
-            raise FormError(f"angle of attack {part!r} is not a number (degrees)") from None
-        if not math.isfinite(a) or abs(a) > ALPHA_MAX:
-            raise FormError(f"angles of attack must be within ±{ALPHA_MAX:g}°, got {part!r}")
-        out.append(a)
-    return tuple(out)
+    return _parse_list(text, "angle of attack", " (degrees)", lambda a: abs(a) <= ALPHA_MAX,
+                       f"angles of attack must be within ±{ALPHA_MAX:g}°")
 
 
 def _number(v, what, unit="", lo=None, hi=None, lo_open=False, optional=False):

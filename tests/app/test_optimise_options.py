@@ -22,8 +22,9 @@ import time
 
 import pytest
 
-SCREENSHOT = os.environ.get("STEERWING_OPTIMISE_ELASTIC_SCREENSHOT", "/tmp/steerwing-optimise-elastic.png")
+from .ui import click_radio as _click_radio, scroll as _scroll, set_input as _set
 
+SCREENSHOT = os.environ.get("STEERWING_OPTIMISE_ELASTIC_SCREENSHOT", "/tmp/steerwing-optimise-elastic.png")
 BJ = ("business-jet", "VAT", 4, None, None, None)
 
 
@@ -154,27 +155,10 @@ def test_result_panel_shows_aero_cases_and_buckling(dash_app):
 
 # ------------------------------------------------------------------------ browser
 
-def _scroll(dash_duo, el):
-    dash_duo.driver.execute_script("arguments[0].scrollIntoView({block: 'center'});", el)
 
 
-def _set(dash_duo, selector, value):
-    from selenium.webdriver.common.keys import Keys
-
-    el = dash_duo.find_element(selector)
-    _scroll(dash_duo, el)
-    el.send_keys(Keys.CONTROL, "a")
-    el.send_keys(Keys.BACKSPACE)
-    if value != "":
-        el.send_keys(str(value))
 
 
-def _click_radio(dash_duo, container, value):
-    for inp in dash_duo.find_elements(f"{container} input"):
-        if inp.get_attribute("value") == str(value):
-            dash_duo.driver.execute_script("arguments[0].click();", inp)
-            return
-    raise AssertionError(f"no option {value!r} in {container}")
 
 
 @pytest.mark.browser

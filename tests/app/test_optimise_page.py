@@ -14,7 +14,8 @@ import time
 from pathlib import Path
 
 import pytest
-from selenium.webdriver.common.keys import Keys
+
+from .ui import click_radio as _click_radio, set_input as _set
 
 SCREENSHOT = os.environ.get("STEERWING_OPTIMISE_SCREENSHOT", "/tmp/steerwing-optimise.png")
 
@@ -82,13 +83,6 @@ def test_a_failed_result_says_so(dash_app):
     assert str(opt.result_panel(res)[0].className) == "opt-verdict ok"
 
 
-def _set(dash_duo, selector, value):
-    el = dash_duo.find_element(selector)
-    dash_duo.driver.execute_script("arguments[0].scrollIntoView({block: 'center'});", el)
-    el.send_keys(Keys.CONTROL, "a")
-    el.send_keys(Keys.BACKSPACE)  # (clear() does not reach React's onChange)
-    if value != "":
-        el.send_keys(str(value))
 
 
 def _select(dash_duo, selector, value):
@@ -97,12 +91,6 @@ def _select(dash_duo, selector, value):
     dash_duo.select_dcc_dropdown(selector, value=value)
 
 
-def _click_radio(dash_duo, container, value):
-    for inp in dash_duo.find_elements(f"{container} input"):
-        if inp.get_attribute("value") == str(value):
-            dash_duo.driver.execute_script("arguments[0].click();", inp)  # under the sticky bar
-            return
-    raise AssertionError(f"no option {value!r} in {container}")
 
 
 def _wait(dash_duo, cond, timeout, what):

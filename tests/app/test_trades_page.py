@@ -16,6 +16,8 @@ from pathlib import Path
 import pytest
 from selenium.webdriver.common.keys import Keys
 
+from .ui import scroll as _scroll, set_input as _set
+
 SCREENSHOT = os.environ.get("STEERWING_TRADES_SCREENSHOT", "/tmp/steerwing-trades.png")
 
 
@@ -88,17 +90,8 @@ def test_every_column_has_a_header_with_its_unit(dash_app):
     assert rows[0]["converged"] == "yes"
 
 
-def _scroll(dash_duo, el):
-    dash_duo.driver.execute_script("arguments[0].scrollIntoView({block: 'center'});", el)
 
 
-def _set(dash_duo, selector, value):
-    el = dash_duo.find_element(selector)
-    _scroll(dash_duo, el)
-    el.send_keys(Keys.CONTROL, "a")
-    el.send_keys(Keys.BACKSPACE)
-    if value != "":
-        el.send_keys(str(value))
 
 
 def _select(dash_duo, selector, text):

@@ -1,0 +1,30 @@
+"""Selenium helpers shared by the browser tests (dash[testing]'s ``dash_duo``)."""
+from __future__ import annotations
+
+from selenium.webdriver.common.keys import Keys
+
+
+def scroll(dash_duo, el):
+    """Centre `el` in the viewport (the sticky header would cover it at the edge)."""
+    dash_duo.driver.execute_script("arguments[0].scrollIntoView({block: 'center'});", el)
+
+
+def set_input(dash_duo, selector, value):
+    """Replace the text of an input; "" leaves it empty (clear() does not reach React's
+    onChange, select-all + backspace does)."""
+    el = dash_duo.find_element(selector)
+    scroll(dash_duo, el)
+    el.send_keys(Keys.CONTROL, "a")
+    el.send_keys(Keys.BACKSPACE)
+    if value != "":
+        el.send_keys(str(value))
+
+
+def click_radio(dash_duo, container, value):
+    """Click the option `value` of a radio/checklist `container` (by script: it may sit
+    under the sticky bar)."""
+    for inp in dash_duo.find_elements(f"{container} input"):
+        if inp.get_attribute("value") == str(value):
+            dash_duo.driver.execute_script("arguments[0].click();", inp)
+            return
+    raise AssertionError(f"no option {value!r} in {container}")
