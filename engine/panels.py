@@ -16,9 +16,11 @@ Each skin (upper, lower) is cut into quadrilaterals by the spar and rib lines
   simply supported (w = 0) by default or clamped, under the uniform N (a homogeneous
   panel under uniform edge load has a uniform pre-buckling field: no in-plane solve).
 
-Batching: a panel's bending stiffness is linear in its six D_ij and three S_ij, so each
-panel's unit matrices (one per stiffness component, and one per N component for G)
-are assembled once per geometry; a design change only recombines them.  The
+Batching: a panel's bending stiffness is linear in its six D_ij and three S_ij, so
+the distinct Gram blocks int op_a^T op_b dA of its strain operators (`PanelUnits`:
+nine of them make up all nine unit matrices and the three of G) are computed once per
+geometry, for all panels in one batched product each; a design change only recombines
+them.  The
 condensation onto w and the generalised eigenproblems of all panels run as stacked
 numpy LAPACK calls.  The buckling margin is lambda - 1 (g = 1 - lambda <= 0).
 """
@@ -60,33 +62,8 @@ class PanelSet:
         self.n_avg = n_avg
         nb = order * order
         self.nb = nb
-        self._units = []
-        for p in panels:
-            sp = RitzSpace(p.corners, order, quad_order=order + 4)
-            rb = RowBuilder(sp)
-            for k, b in enumerate(self.bc):
-                for f in EDGE_FIELDS[b]:
-                    rb.add(f, edge_rows(sp, k))
-            cons = rb.build()
-            # bending DOF only: the groups of w, phi_x, phi_y (u, v do not enter)
-            keep = np.concatenate([np.arange(cons.free_offsets[g], cons.free_offsets[g + 1]) for g in (1, 2, 3)])
-            nw = cons.free_offsets[2] - cons.free_offsets[1]
-            qf = sp.quad
-            Ks = []
-            for (r, c) in _D_COMPONENTS + _S_COMPONENTS:
-                C = np.zeros((qf.npts, 8, 8))
-                C[:, r, c] = C[:, c, r] = 1.0
-                Ks.append(cons.reduce(sp.stiffness(C))[np.ix_(keep, keep)])
-            Gs = []
-            for comp in range(3):
-                N = np.zeros((qf.npts, 3))
-                N[:, comp] = 1.0
-                Gs.append(cons.reduce(sp.geometric(N))[np.ix_(keep, keep)])
-            self._units.append((np.array(Ks), np.array(Gs)))
-            self.nw = nw
-            self.nkeep = len(keep)
-        self.K_units = np.array([u[0] for u in self._units])  # (np, 9, n, n)
-        self.G_units = np.array([u[1] for u in self._units])  # (np, 3, n, n)
+        self.units = PanelUnits(panels, order, self.bc)
+        self.nw, self.nkeep = self.units.nw, self.units.n
         # averaging points in each panel (natural Gauss points, area weights)
         xi, eta, w = gauss_2d(n_avg)
         self.avg_xy = []
@@ -118,9 +95,9 @@ class PanelSet:
         d lambda / dN_c = -lambda psi^T G_c psi / psi^T G psi (simple eigenvalue; panels
         that cannot buckle get lambda = inf and zero derivatives)."""
         lam, psi = self._solve(D, S, N, 1, vectors=True)
-        gc = np.einsum("pi,pcij,pj->pc", psi, self.G_units, psi)              # psi^T G_c psi
+        gc = self.units.geometric_quadratic(psi)                              # psi^T G_c psi
         den = np.einsum("pc,pc->p", N, gc)                                    # psi^T G psi (< 0)
-        kc = np.einsum("pi,pcij,pj->pc", psi, self.K_units, psi)              # psi^T K_c psi
+        kc = self.units.stiffness_quadratic(psi)                              # psi^T K_c psi
         ok = np.isfinite(lam) & (den < 0)
         with np.errstate(divide="ignore", invalid="ignore"):
             dk = np.where(ok[:, None], -kc / den[:, None], 0.0)
@@ -130,15 +107,14 @@ class PanelSet:
     def _solve(self, D, S, N, n, vectors):
         coef = np.stack([D[:, 0, 0], D[:, 0, 1], D[:, 1, 1], D[:, 0, 2], D[:, 1, 2], D[:, 2, 2],
                          S[:, 0, 0], S[:, 0, 1], S[:, 1, 1]], axis=1)
-        K = np.einsum("pc,pcij->pij", coef, self.K_units)
-        G = np.einsum("pc,pcij->pij", N, self.G_units)
+        K = self.units.stiffness(coef)
         nw = self.nw
         Kaa, Kao, Koo = K[:, :nw, :nw], K[:, :nw, nw:], K[:, nw:, nw:]
         X = np.linalg.solve(Koo, np.swapaxes(Kao, 1, 2))             # Koo^-1 Koa
         Sw = Kaa - Kao @ X
         Sw = 0.5 * (Sw + np.swapaxes(Sw, 1, 2))
         L = np.linalg.cholesky(Sw)
-        Gm = -G[:, :nw, :nw]
+        Gm = -self.units.geometric(N)
         Y = np.linalg.solve(L, Gm)
         Amat = np.linalg.solve(L, np.swapaxes(Y, 1, 2))               # L^-1 (-G) L^-T
         Amat = 0.5 * (Amat + np.swapaxes(Amat, 1, 2))
@@ -155,6 +131,122 @@ class PanelSet:
         phi = np.linalg.solve(np.swapaxes(L, 1, 2), Y[:, :, -1:])[:, :, 0]   # (np, nw)
         psi = np.concatenate([phi, -np.einsum("pij,pj->pi", X, phi)], axis=1)
         return lam[:, 0], psi
+
+
+def _bending_null_space(corners, order: int, bc: str):
+    """Null-space blocks (T_w, T_phix, T_phiy) of the edge conditions.  The edge rows
+    sample the Legendre basis at natural coordinates along each edge, so the blocks do
+    not depend on the panel's shape: one set serves every panel."""
+    sp = RitzSpace(corners, order, quad_order=order + 4)
+    rb = RowBuilder(sp)
+    for k, b in enumerate(bc):
+        for f in EDGE_FIELDS[b]:
+            rb.add(f, edge_rows(sp, k))
+    cons = rb.build()
+    return cons.blocks[1], cons.blocks[2], cons.blocks[3]
+
+
+class PanelUnits:
+    """The bending and geometric stiffness of every panel as linear functions of its
+    stiffness components and resultants, kept as the few distinct Gram blocks that
+    make them up (a full unit matrix per component would be mostly zeros).
+
+    Reduced bending DOF q = [w | phi_x | phi_y] (edge conditions by the null space).
+    With the strain operators on them at the quadrature points, kx = phi_x,x,
+    ky = phi_y,y, kxy = phi_x,y + phi_y,x, g_yz = w,y + phi_y, g_xz = w,x + phi_x
+    (`engine.ritz.assembly.STRAIN_TERMS`), the unit matrix of component (r, c) of
+    D11 D12 D22 D16 D26 D66 S44 S45 S55 is K_rc = int E_r^T E_c + E_c^T E_r dA (once for
+    r = c), and G_Nx = int w,x^T w,x dA, G_Ny = int w,y^T w,y dA,
+    G_Nxy = int w,x^T w,y + w,y^T w,x dA on the w block.  All panels share the basis
+    and the null space; only the map differs, so each Gram block int op_a^T op_b dA is
+    one batched product over the panels."""
+
+    COMPONENTS = ((0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2), (3, 3), (3, 4), (4, 4))
+
+    def __init__(self, panels, order: int, bc: str):
+        Tw, Tx, Ty = _bending_null_space(panels[0].corners, order, bc)
+        nw, nx_, ny_ = Tw.shape[1], Tx.shape[1], Ty.shape[1]
+        self.nw, self.n = nw, nw + nx_ + ny_
+        G0, GX, GY, WT = [], [], [], []
+        for p in panels:
+            qf = RitzSpace(p.corners, order, quad_order=order + 4).quad
+            G0.append(qf.G[VAL])
+            GX.append(qf.G[DX])
+            GY.append(qf.G[DY])
+            WT.append(qf.weight)
+        G0, GX, GY, WT = (np.array(a) for a in (G0, GX, GY, WT))        # (np, npts, nb), (np, npts)
+        self.npanels = WT.shape[0]
+        w, px, py = slice(0, nw), slice(nw, nw + nx_), slice(nw + nx_, self.n)
+        ops = {"wx": GX @ Tw, "wy": GY @ Tw,
+               "xx": GX @ Tx, "xy": GY @ Tx, "x0": G0 @ Tx,                 # phi_x,x  phi_x,y  phi_x
+               "yx": GX @ Ty, "yy": GY @ Ty, "y0": G0 @ Ty}                 # phi_y,x  phi_y,y  phi_y
+        # phi_x and phi_y carry the same edge conditions (EDGE_FIELDS): the same operators
+        same = Tx.shape == Ty.shape and np.allclose(Tx, Ty)
+        self._alias = {"yx": "xx", "yy": "xy", "y0": "x0"} if same else {}
+        strains = [[(px, "xx")],                          # kx
+                   [(py, "yy")],                          # ky
+                   [(px, "xy"), (py, "yx")],              # kxy
+                   [(w, "wy"), (py, "y0")],               # g_yz
+                   [(w, "wx"), (px, "x0")]]               # g_xz
+        Wt = WT[..., None]
+        self.grams: dict = {}
+
+        def key(a, b):
+            a, b = self._alias.get(a, a), self._alias.get(b, b)
+            if (a, b) not in self.grams and (b, a) not in self.grams:
+                self.grams[(a, b)] = np.swapaxes(ops[a] * Wt, 1, 2) @ ops[b]
+            return ((a, b), False) if (a, b) in self.grams else ((b, a), True)
+
+        # terms of each component: (rows, cols, gram key, transposed)
+        self.terms = []
+        for r, c in self.COMPONENTS:
+            t = []
+            for sa, a in strains[r]:
+                for sb, b in strains[c]:
+                    k, tr = key(a, b)
+                    t.append((sa, sb, k, tr))
+                    if r != c:
+                        t.append((sb, sa, k, not tr))
+            self.terms.append(t)
+        self.Gw = np.stack([self._gram(*key("wx", "wx")), self._gram(*key("wy", "wy")),
+                            self._gram(*key("wx", "wy")) + self._gram(*key("wy", "wx"))], axis=1)
+
+    def _gram(self, k, transposed):
+        g = self.grams[k]
+        return np.swapaxes(g, 1, 2) if transposed else g
+
+    def stiffness(self, coef: np.ndarray) -> np.ndarray:
+        """K (np, n, n) = sum_c coef[:, c] K_c."""
+        K = np.zeros((self.npanels, self.n, self.n))
+        for c, terms in enumerate(self.terms):
+            f = coef[:, c, None, None]
+            for sa, sb, k, tr in terms:
+                K[:, sa, sb] += f * self._gram(k, tr)
+        return K
+
+    def geometric(self, N: np.ndarray) -> np.ndarray:
+        """The w block (np, nw, nw) of G = sum_c N[:, c] G_c (zero elsewhere)."""
+        return np.einsum("pc,pcij->pij", N, self.Gw)
+
+    def stiffness_quadratic(self, psi: np.ndarray) -> np.ndarray:
+        """psi^T K_c psi (np, 9) for bending vectors psi (np, n)."""
+        out = np.zeros((self.npanels, len(self.terms)))
+        for c, terms in enumerate(self.terms):
+            for sa, sb, k, tr in terms:
+                out[:, c] += np.einsum("pi,pij,pj->p", psi[:, sa], self._gram(k, tr), psi[:, sb])
+        return out
+
+    def geometric_quadratic(self, psi: np.ndarray) -> np.ndarray:
+        """psi^T G_c psi (np, 3) (only w enters)."""
+        pw = psi[:, :self.nw]
+        return np.einsum("pi,pcij,pj->pc", pw, self.Gw, pw)
+
+    def unit_matrices(self):
+        """The full unit matrices (np, 9, n, n) and (np, 3, n, n) (for checks)."""
+        K = np.stack([self.stiffness(np.eye(9)[None, c].repeat(self.npanels, 0)) for c in range(9)], axis=1)
+        G = np.zeros((self.npanels, 3, self.n, self.n))
+        G[:, :, :self.nw, :self.nw] = self.Gw
+        return K, G
 
 
 _PSET_CACHE: dict = {}

@@ -113,3 +113,38 @@ def test_buckling_factor_derivatives_match_differences():
         e[0, c] = 1e-6
         num = (ps.buckling(D, S, N + e)[0, 0] - ps.buckling(D, S, N - e)[0, 0]) / 2e-6
         assert dn[0, c] == pytest.approx(num, rel=1e-5), c
+
+
+def test_batched_unit_matrices_equal_the_generic_assembly():
+    """The batched unit matrices of `PanelSet` against the generic Ritz assembly of each
+    panel (RitzSpace.stiffness / geometric with a unit constitutive entry, reduced by
+    the panel's own null space, bending DOF kept): identical to round-off (1e-12),
+    for simply supported and clamped edges on skewed quadrilaterals."""
+    from engine.ritz.assembly import RitzSpace
+    from engine.ritz.boundary import EDGE_FIELDS, RowBuilder, edge_rows
+    quads = [np.array([[-5, -4], [6, -5], [5, 6], [-4, 5]], float), SQ * [1.3, 0.7],
+             np.array([[0, 0], [9, 1], [8, 4], [1, 3.5]], float)]
+    for bc in ("SSSS", "CCCC", "SCSF"):
+        order = 6
+        ps = PanelSet([PanelGeometry("upper", q, 0, k, 1.0, np.zeros(2)) for k, q in enumerate(quads)],
+                      order=order, bc=bc)
+        comps = [(3, 3), (3, 4), (4, 4), (3, 5), (4, 5), (5, 5), (6, 6), (6, 7), (7, 7)]
+        K_units, G_units = ps.units.unit_matrices()
+        for k, q in enumerate(quads):
+            sp = RitzSpace(q, order, quad_order=order + 4)
+            rb = RowBuilder(sp)
+            for e, b in enumerate(bc):
+                for f in EDGE_FIELDS[b]:
+                    rb.add(f, edge_rows(sp, e))
+            cons = rb.build()
+            keep = np.concatenate([np.arange(cons.free_offsets[g], cons.free_offsets[g + 1]) for g in (1, 2, 3)])
+            for c, (r, s) in enumerate(comps):
+                C = np.zeros((sp.quad.npts, 8, 8))
+                C[:, r, s] = C[:, s, r] = 1.0
+                ref = cons.reduce(sp.stiffness(C))[np.ix_(keep, keep)]
+                assert np.allclose(K_units[k, c], ref, rtol=0, atol=1e-12 * np.abs(ref).max()), (bc, k, c)
+            for c in range(3):
+                N = np.zeros((sp.quad.npts, 3))
+                N[:, c] = 1.0
+                ref = cons.reduce(sp.geometric(N))[np.ix_(keep, keep)]
+                assert np.allclose(G_units[k, c], ref, rtol=0, atol=1e-12 * np.abs(ref).max()), (bc, k, c)
