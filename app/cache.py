@@ -12,17 +12,23 @@ The key is ``engine-run/<engine tag>/<design hash>``:
 The cache is a ``diskcache.Cache`` in ``<STEERWING_CACHE_DIR>/results``; diskcache is
 safe across threads and processes (gunicorn workers), unlike a per-process memo
 (dash issue #2683).  Failed runs (``SpecError`` or any other exception) are not cached.
+
+Figures built from a result go into the same cache (``cached_figure``), keyed by the
+result's design hash, the figure's name and arguments and a tag of the engine and the
+figure code, so moving back to a design already seen (or a second user on it) costs
+a cache read, not a figure build.
 """
 from __future__ import annotations
 
 import functools
 import hashlib
 import importlib.metadata
+import json
 import logging
 import os
 import threading
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import diskcache
 
@@ -116,3 +122,32 @@ def run_with_info(design: dict) -> tuple[dict, bool]:
 def cached_run(design: dict) -> dict:
     """``engine.run(design)``, through the disk cache."""
     return run_with_info(design)[0]
+
+
+@functools.lru_cache(maxsize=1)
+def figure_tag() -> str:
+    """The engine tag plus a digest of the app's figure modules."""
+    here = Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for name in ("figures.py", "wing_figures.py"):
+        digest.update(name.encode() + b"\0" + (here / name).read_bytes())
+    return f"{engine_tag()}+{digest.hexdigest()[:12]}"
+
+
+def cached_figure(name: str, design_hash: str, args: tuple, build: Callable[[], Any]) -> dict:
+    """The figure ``build()`` (a plotly Figure or its dict) as a dict, through the cache
+    under ``figure/<tag>/<design hash>/<name>/<args>``; ``build`` runs only on a miss."""
+    key = f"figure/{figure_tag()}/{design_hash}/{name}/{json.dumps(list(args), default=str)}"
+    cache = get_cache()
+    missing: Any = object()
+    fig = cache.get(key, default=missing)
+    if fig is not missing:
+        return fig
+    fig = build()
+    fig = fig.to_plotly_json() if hasattr(fig, "to_plotly_json") else fig
+    try:
+        cache.set(key, fig)
+    except Exception:
+        log.exception("could not store figure %s in the cache", key)
+    return fig
+

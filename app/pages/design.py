@@ -46,6 +46,7 @@ of :data:`app.designs.FIELDS`.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
 import math
@@ -59,7 +60,7 @@ from engine.spec import SpecError
 
 from app import designs as D
 from app import wing_figures as WF
-from app.cache import run_with_info
+from app.cache import cached_figure, run_with_info
 
 log = logging.getLogger(__name__)
 
@@ -615,17 +616,25 @@ def _result_of(current) -> tuple[dict | None, str | None]:
         return None, f"No result: {exc}"
 
 
+def _figure(current, result, name: str, args: tuple, build):
+    """A figure of ``result`` through the figure cache (keyed by the design hash)."""
+    h = (current or {}).get("hash")
+    return cached_figure(name, h, args, build) if h else build()
+
+
 @callback(Output("design-planform-fig", "figure"), Input("design-geometry", "data"))
 def draw_planform(geometry):
     if not geometry:
         return no_update
     try:
-        return WF.planform_figure({"planform": geometry["planform"], "structure": {
-            "kind": geometry.get("kind"), "spars": geometry.get("spars"),
-            "ribs": geometry.get("ribs"),
-            "skins": {"upper": _path_dict(geometry.get("upper")),
-                      "lower": _path_dict(geometry.get("lower")) or "upper"}
-            if geometry.get("upper") else None}})
+        key = hashlib.sha256(json.dumps(geometry, sort_keys=True, default=str).encode()).hexdigest()[:32]
+        structure = {"kind": geometry.get("kind"), "spars": geometry.get("spars"),
+                     "ribs": geometry.get("ribs"),
+                     "skins": {"upper": _path_dict(geometry.get("upper")),
+                               "lower": _path_dict(geometry.get("lower")) or "upper"}
+                     if geometry.get("upper") else None}
+        return cached_figure("planform", key, (), lambda: WF.planform_figure(
+            {"planform": geometry["planform"], "structure": structure}))
     except Exception as exc:  # noqa: BLE001
         log.exception("planform figure failed")
         return WF.empty_figure(f"Cannot draw the planform: {exc}")
@@ -639,13 +648,17 @@ def _path_dict(path):
           Input("design-current", "data"), Input("design-mode-select", "value"))
 def draw_mode(current, index):
     result, msg = _result_of(current)
-    return WF.mode_figure(result, index or 0) if result else WF.empty_figure(msg)
+    if not result:
+        return WF.empty_figure(msg)
+    return _figure(current, result, "mode", (index or 0,), lambda: WF.mode_figure(result, index or 0))
 
 
 @callback(Output("design-weight-fig", "figure"), Input("design-current", "data"))
 def draw_weight(current):
     result, msg = _result_of(current)
-    return WF.weight_figure(result) if result else WF.empty_figure(msg)
+    if not result:
+        return WF.empty_figure(msg)
+    return _figure(current, result, "weight", (), lambda: WF.weight_figure(result))
 
 
 @callback(Output("design-static-fig", "figure"), Output("design-tip", "children"),
@@ -665,7 +678,7 @@ def draw_static(current, index):
                      "design-tip-wte"),
                _stat("Tip twist", f"{_f(t.get('twist_deg'), 3)}°", "nose up positive",
                      "design-tip-twist")]
-    return WF.static_figure(result, index or 0), tip
+    return _figure(current, result, "static", (index or 0,), lambda: WF.static_figure(result, index or 0)), tip
 
 
 def margin_case_options(result: dict) -> list[dict]:
@@ -720,7 +733,7 @@ def draw_lift(current):
     result, msg = _result_of(current)
     if not result:
         return WF.empty_figure(msg), []
-    return WF.lift_figure(result), lift_caption(result)
+    return _figure(current, result, "lift", (), lambda: WF.lift_figure(result)), lift_caption(result)
 
 
 @callback(Output("design-margin-layer", "options"), Output("design-margin-layer", "value"),
@@ -747,7 +760,9 @@ def draw_margin(current, case, layer):
     result, msg = _result_of(current)
     if not result:
         return WF.empty_figure(msg)
-    return WF.strain_margin_figure(result, _case_index(result, case), layer or 0)
+    k = _case_index(result, case)
+    return _figure(current, result, "strain-margin", (k, layer or 0),
+                   lambda: WF.strain_margin_figure(result, k, layer or 0))
 
 
 @callback(Output("design-buckling-fig", "figure"),
@@ -757,7 +772,9 @@ def draw_buckling(current, case, skin):
     result, msg = _result_of(current)
     if not result:
         return WF.empty_figure(msg)
-    return WF.buckling_figure(result, _case_index(result, case), skin or "upper")
+    k = _case_index(result, case)
+    return _figure(current, result, "buckling", (k, skin or "upper"),
+                   lambda: WF.buckling_figure(result, k, skin or "upper"))
 
 
 # ---- loading designs: presets and files (the shared link is read by layout())

@@ -662,3 +662,33 @@ def test_design_page_flight_lift_and_margins(dash_duo, dash_app):
     dash_duo.driver.save_screenshot("/tmp/steerwing-design-margins.png")
     severe = [e for e in dash_duo.get_logs() if e.get("level") == "SEVERE"]
     assert severe == [], "browser console errors"
+
+
+def test_figures_are_built_once_per_design_and_arguments(dash_app, tmp_path, monkeypatch):
+    """The figure cache: a second request for the same design hash, figure and
+    arguments is a cache read (the builder does not run); other arguments or another
+    design build again; a changed figure tag (new code) is never served old figures."""
+    import plotly.graph_objects as go
+
+    from app import cache
+    previous = cache._directory
+    cache.configure(tmp_path / "results")
+    calls = []
+
+    def build(tag):
+        def f():
+            calls.append(tag)
+            return go.Figure(go.Scatter(x=[0, 1], y=[1, 2], name=tag))
+        return f
+    try:
+        a = cache.cached_figure("lift", "h1", (), build("a"))
+        b = cache.cached_figure("lift", "h1", (), build("b"))
+        assert calls == ["a"] and a == b and a["data"][0]["name"] == "a"
+        cache.cached_figure("lift", "h1", (1,), build("c"))
+        cache.cached_figure("lift", "h2", (), build("d"))
+        assert calls == ["a", "c", "d"]
+        monkeypatch.setattr(cache, "figure_tag", lambda: "changed")
+        cache.cached_figure("lift", "h1", (), build("e"))
+        assert calls[-1] == "e"
+    finally:
+        cache.configure(previous)
