@@ -497,6 +497,20 @@ def test_design_page_sliders_sweep_spars_and_timing(dash_duo, dash_app):
         assert rt is not None, "the slider change did not come back"
         timings.setdefault(kind, []).append({k: round(v) for k, v in rt.items()})
     assert _value(dash_duo, "#design-sweep-input") == "31"
+    # the same with the aeroelastic solution (trimmed lattice loads, coupled loop) on
+    dash_duo.driver.execute_script("arguments[0].click();",
+                                   dash_duo.find_element("#design-aeroelastic input"))
+    until(lambda: (_plot(dash_duo, "design-lift-fig", "return g._fullData.length;") or 0) > 1,
+          timeout=40, msg="no lift distribution with the aeroelastic solution on")
+    _wait_idle(dash_duo)
+    for kind, key in steps:
+        rt = _slider_round_trip(dash_duo, key)
+        assert rt is not None, "the slider change did not come back (aeroelastic)"
+        timings.setdefault(f"aeroelastic_{kind}", []).append({k: round(v) for k, v in rt.items()})
+    assert _value(dash_duo, "#design-sweep-input") == "32"
+    dash_duo.driver.execute_script("arguments[0].click();",
+                                   dash_duo.find_element("#design-aeroelastic input"))
+    _wait_idle(dash_duo)
     print("\nslider round trip (ms):", json.dumps(timings))
     TIMINGS_FILE.write_text(json.dumps(timings, indent=1) + "\n")
 
