@@ -103,20 +103,24 @@ def cache_key(design: dict) -> str:
     return f"engine-run/{engine_tag()}/{engine.spec.design_hash(design)}"
 
 
-def run_with_info(design: dict) -> tuple[dict, bool]:
-    """``(result, from_cache)``: the engine result of ``design``, computed on a miss."""
-    key = cache_key(design)
+def _through_cache(key: str, compute: Callable[[], Any]) -> tuple[Any, bool]:
+    """``(value, from_cache)``: the cached value of ``key``, or ``compute()`` stored."""
     cache = get_cache()
     missing: Any = object()
-    result = cache.get(key, default=missing)
-    if result is not missing:
-        return result, True
-    result = engine.run(design)
+    value = cache.get(key, default=missing)
+    if value is not missing:
+        return value, True
+    value = compute()
     try:
-        cache.set(key, result)
-    except Exception:  # a full or read-only disk must not cost the user the result
-        log.exception("could not store result %s in the cache", key)
-    return result, False
+        cache.set(key, value)
+    except Exception:  # a full or read-only disk must not cost the user the value
+        log.exception("could not store %s in the cache", key)
+    return value, False
+
+
+def run_with_info(design: dict) -> tuple[dict, bool]:
+    """``(result, from_cache)``: the engine result of ``design``, computed on a miss."""
+    return _through_cache(cache_key(design), lambda: engine.run(design))
 
 
 def cached_run(design: dict) -> dict:
@@ -138,16 +142,9 @@ def cached_figure(name: str, design_hash: str, args: tuple, build: Callable[[], 
     """The figure ``build()`` (a plotly Figure or its dict) as a dict, through the cache
     under ``figure/<tag>/<design hash>/<name>/<args>``; ``build`` runs only on a miss."""
     key = f"figure/{figure_tag()}/{design_hash}/{name}/{json.dumps(list(args), default=str)}"
-    cache = get_cache()
-    missing: Any = object()
-    fig = cache.get(key, default=missing)
-    if fig is not missing:
-        return fig
-    fig = build()
-    fig = fig.to_plotly_json() if hasattr(fig, "to_plotly_json") else fig
-    try:
-        cache.set(key, fig)
-    except Exception:
-        log.exception("could not store figure %s in the cache", key)
-    return fig
+
+    def compute():
+        fig = build()
+        return fig.to_plotly_json() if hasattr(fig, "to_plotly_json") else fig
+    return _through_cache(key, compute)[0]
 

@@ -97,9 +97,13 @@ class AeroOperators:
 
     def solve_cases(self, K, cases: list[AeroCase], weight_lb: float | None, elastic: bool = True) -> dict:
         """Displacements (nfree, ncase), alpha (rad), half-wing lift (lbf) and the
-        factors for the sensitivities."""
-        lu, Z = self.coupled(K, elastic)
-        Lsc = self.lift_coefficients(Z, elastic)
+        factors for the sensitivities.  Rigid loads do not need the structure: with
+        K = None only alpha, lift and a = (sin, cos) are returned (q is None)."""
+        if not elastic and K is None:
+            lu, Z, Lsc = None, None, self.l_a
+        else:
+            lu, Z = self.coupled(K, elastic)
+            Lsc = self.lift_coefficients(Z, elastic)
         alphas, lifts = [], []
         for c in cases:
             if c.trimmed:
@@ -113,20 +117,18 @@ class AeroOperators:
             lifts.append(float(Lsc @ [math.sin(a), math.cos(a)]))
         al = np.array(alphas)
         Aa = np.vstack([np.sin(al), np.cos(al)])                             # (2, ncase)
-        q = Z @ Aa if elastic else lu_solve(lu, self.B @ Aa, check_finite=False)
+        q = Z @ Aa if elastic else (None if lu is None else lu_solve(lu, self.B @ Aa, check_finite=False))
         return {"lu": lu, "Z": Z, "Lsc": Lsc, "alpha": al, "lift": np.array(lifts), "q": q, "a": Aa,
                 "elastic": elastic}
 
     def sensitivities(self, sol: dict, cases: list[AeroCase], dKZ: np.ndarray):
-        """dq (nfree, nx, ncase) and dlift (nx, ncase) from dKZ = dK_j Z, (nfree, nx, 2).
-
-        Rigid cases: the loads do not depend on the design, dq = -K^-1 dK_j q (pass
-        dK_j q instead of dK_j Z: (nfree, nx, ncase)); lift and alpha are fixed."""
+        """dq (nfree, nx, ncase) and dlift (nx, ncase) of an elastic solution from
+        dKZ = dK_j Z, (nfree, nx, 2).  (Rigid loads do not depend on the design: their
+        cases are fixed load vectors.)"""
+        if not sol["elastic"]:
+            raise ValueError("sensitivities are for elastic solutions; rigid loads are fixed")
         lu = sol["lu"]
         nf, nx = dKZ.shape[0], dKZ.shape[1]
-        if not sol["elastic"]:
-            dq = -lu_solve(lu, dKZ.reshape(nf, -1), check_finite=False).reshape(dKZ.shape)
-            return dq, np.zeros((nx, len(cases)))
         dZ = -lu_solve(lu, dKZ.reshape(nf, -1), check_finite=False).reshape(nf, nx, 2)
         dLsc = np.einsum("f,fxk->xk", self.l_q, dZ)                        # (nx, 2)
         Ls, Lc = sol["Lsc"]

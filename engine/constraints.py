@@ -125,12 +125,12 @@ def curvature_constraint(theta0_deg, theta1_deg, semispan, kappa_max: float = 1.
 
 
 def lift_constraints(lift_lbf, required_lbf: float, dlift=None):
-    """g = 1 - L / L_required for each fixed-alpha case (L half-wing lift, lbf); with
-    dlift (ncase, nx) also dg = -dL / L_required."""
+    """(g, dg): g = 1 - L / L_required for each fixed-alpha case (L half-wing lift, lbf)
+    and, from dlift (ncase, nx), dg = -dL / L_required (None without dlift)."""
     if not required_lbf > 0:
         raise ValueError(f"the required lift must be > 0 lbf, got {required_lbf}")
     g = 1.0 - np.asarray(lift_lbf, float) / required_lbf
-    return g if dlift is None else (g, -np.asarray(dlift, float) / required_lbf)
+    return g, (None if dlift is None else -np.asarray(dlift, float) / required_lbf)
 
 
 def ks(g: np.ndarray, rho: float = 50.0) -> float:

@@ -48,6 +48,9 @@ class Cancelled(Exception):
     """Raised by a progress callback to stop an optimisation."""
 
 
+T_MIN_DEFAULT = {4: 0.005, 1: 0.020}   # minimum gauge per layer (in) when SizingOptions.t_min is None
+
+
 class TrimError(ValueError):
     """The elastic wing cannot carry the required lift at any angle of attack."""
 
@@ -186,7 +189,7 @@ class SizingProblem:
         self.cons = self.sub.constraints
         self.s = self.pf.semispan
         self.mat = st.skin_material
-        self.t_min = o.t_min if o.t_min is not None else (0.005 if o.n_layers == 4 else 0.020)
+        self.t_min = o.t_min if o.t_min is not None else T_MIN_DEFAULT[o.n_layers]
         self.layers = [(surf, phi) for surf in ("upper", "lower") for phi in PHIS]
         self._groups()
         self._basis()
@@ -391,7 +394,7 @@ class SizingProblem:
             for c in self.design.load_cases:
                 F.append(self.cons.reduce_vector(load_vector(self.sub, self.pf, c)))
                 self.case_names.append(c.name)
-        kind = "elastic" if o.aero_loads == "elastic" else "rigid"
+        kind = o.aero_loads
         cases = [AeroCase(f"{n:+g} g trimmed ({kind} aero)", load_factor=float(n)) for n in o.load_factors]
         cases += [AeroCase(f"alpha {a:g} deg ({kind} aero)", alpha_deg=float(a)) for a in o.alpha_cases]
         self.aero_cases, self.aero = cases, None
@@ -406,7 +409,7 @@ class SizingProblem:
                 raise ValueError("trimmed cases and the lift requirement need flight.trim.weight_lb")
             self.aero = AeroOperators(self.sub, self.pf, fl)
             if kind == "rigid":      # loads independent of the design: fixed columns
-                sol = self.aero.solve_cases(self.sub.Kr, cases, self.flight_weight, elastic=False)
+                sol = self.aero.solve_cases(None, cases, self.flight_weight, elastic=False)
                 F += list((self.aero.B @ sol["a"]).T)
                 self.case_names += [c.name for c in cases]
                 self.rigid_aero = {"alpha": sol["alpha"], "lift": sol["lift"]}
@@ -613,10 +616,10 @@ class SizingProblem:
             # a trial point with negative thickness somewhere (between gauge check points),
             # or so soft that the elastic wing cannot trim: report it as strongly
             # infeasible so the line search backs off
-            ng = sum(n for _, n in self._cache["names"]) if self._cache else 1
+            ng = sum(n for _, n in self._cache["names"])
             return {"grad": grad, "weight": float(self.weight(x)), "dweight": self.weight_gradient(),
                     "g": np.full(ng, 1e3), "dg": np.zeros((ng, self.nx)),
-                    "names": self._cache["names"] if self._cache else [("strain", 1)], "q": None,
+                    "names": self._cache["names"], "q": None,
                     "strain_max": 1e3, "singular": True}
         th = self.angles_of(x)
         out = {"grad": grad, "weight": float(self.weight(x)), "dweight": self.weight_gradient(),
@@ -627,12 +630,12 @@ class SizingProblem:
         if o.lift_factor is not None:
             Lreq = 0.5 * o.lift_factor * self.flight_weight
             lift, dlift = self._alpha_case_lift(aero, grad)
-            gl = CN.lift_constraints(lift, Lreq, dlift if grad else None)
-            g_parts.append(gl[0] if grad else gl)
+            gl, dgl = CN.lift_constraints(lift, Lreq, dlift)
+            g_parts.append(gl)
             names.append(("lift", len(lift)))
             out["lift"] = {"required": Lreq, "lift": lift.tolist(), "units": "lbf (half wing)"}
             if grad:
-                dg_parts.append(gl[1])
+                dg_parts.append(dgl)
         # strains
         if o.strain:
             gs, dgs = [], []

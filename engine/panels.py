@@ -63,7 +63,7 @@ class PanelSet:
         nb = order * order
         self.nb = nb
         self.units = PanelUnits(panels, order, self.bc)
-        self.nw, self.nkeep = self.units.nw, self.units.n
+        self.nw = self.units.nw
         # averaging points in each panel (natural Gauss points, area weights)
         xi, eta, w = gauss_2d(n_avg)
         self.avg_xy = []
@@ -82,7 +82,6 @@ class PanelSet:
 
         D (np, 3, 3), S (np, 2, 2) panel stiffness; N (np, 3) = (Nx, Ny, Nxy) lbf/in.
         """
-        # each unit matrix has C[r, c] = C[c, r] = 1: K = sum of component * unit
         return self._solve(D, S, N, n, vectors=False)
 
     def buckling_sensitivity(self, D: np.ndarray, S: np.ndarray, N: np.ndarray):

@@ -106,8 +106,9 @@ def run_case(matrix: dict, case: dict) -> dict:
     from .threads import limited
     t0 = time.perf_counter()
     try:
+        opts = _options(matrix, case)
         with limited(1):
-            r = optimize(_design(matrix), _options(matrix, case))
+            r = optimize(_design(matrix), opts)
     except Exception as exc:  # a failed case is a row that says so, not a crashed matrix
         return {"case": case.get("case"), "laminate": case.get("family"), "n_layers": case.get("n_layers"),
                 "converged": False, "feasible": False, "message": f"error: {type(exc).__name__}: {exc}",
@@ -116,7 +117,7 @@ def run_case(matrix: dict, case: dict) -> dict:
     return {"case": case.get("case"), "laminate": case.get("family"), "n_layers": case.get("n_layers"),
             "variables": len(r.x), "constraints": "+".join(case.get("constraints", ["strain"])),
             "weight_upper_lb": r.weight_breakdown["upper"], "weight_lower_lb": r.weight_breakdown["lower"],
-            "aero_loads": _aero_kind(matrix, case),
+            "aero_loads": opts.aero_loads if (opts.load_factors or opts.alpha_cases) else None,
             "weight_total_lb": r.weight, "max_strain": mx.get("strain"), "max_flutter": mx.get("flutter"),
             "max_buckling": mx.get("buckling"), "max_lift": mx.get("lift"),
             "max_curvature": mx.get("curvature"), "max_linear": mx.get("linear"),
@@ -125,12 +126,6 @@ def run_case(matrix: dict, case: dict) -> dict:
             "active": "+".join(r.active), "iterations": r.iterations, "time_s": r.seconds,
             "converged": r.converged, "feasible": r.feasible, "message": r.message,
             "angles": r.variables["angles"]}
-
-
-def _aero_kind(matrix: dict, case: dict) -> str | None:
-    if not (case.get("load_factors", matrix.get("load_factors")) or case.get("alpha_cases", matrix.get("alpha_cases"))):
-        return None
-    return case.get("aero_loads", matrix.get("aero_loads", "rigid"))
 
 
 def run_matrix(matrix: dict, processes: int | None = None, progress=None) -> list[dict]:

@@ -343,11 +343,8 @@ class WingModel:
 
     def point_forces(self, x, y, fz) -> np.ndarray:
         """Load vector of transverse forces fz (lbf, +z) at (x, y)."""
-        F = np.zeros(self.ndof)
         fz = np.broadcast_to(np.asarray(fz, float), np.shape(np.atleast_1d(x)))
-        for s, idx, qf in self._point_basis(x, y):
-            F[self.dof_slice(s, W)] += qf.G[VAL].T @ fz[idx]
-        return F
+        return self.point_force_operator(x, y) @ fz
 
     def point_force_operator(self, x, y) -> np.ndarray:
         """P (ndof, npts): the load vector of transverse forces fz at (x, y) is P @ fz."""

@@ -616,8 +616,8 @@ def _result_of(current) -> tuple[dict | None, str | None]:
         return None, f"No result: {exc}"
 
 
-def _figure(current, result, name: str, args: tuple, build):
-    """A figure of ``result`` through the figure cache (keyed by the design hash)."""
+def _figure(current, name: str, args: tuple, build):
+    """``build()`` through the figure cache, keyed by the current design's hash."""
     h = (current or {}).get("hash")
     return cached_figure(name, h, args, build) if h else build()
 
@@ -650,7 +650,7 @@ def draw_mode(current, index):
     result, msg = _result_of(current)
     if not result:
         return WF.empty_figure(msg)
-    return _figure(current, result, "mode", (index or 0,), lambda: WF.mode_figure(result, index or 0))
+    return _figure(current, "mode", (index or 0,), lambda: WF.mode_figure(result, index or 0))
 
 
 @callback(Output("design-weight-fig", "figure"), Input("design-current", "data"))
@@ -658,7 +658,7 @@ def draw_weight(current):
     result, msg = _result_of(current)
     if not result:
         return WF.empty_figure(msg)
-    return _figure(current, result, "weight", (), lambda: WF.weight_figure(result))
+    return _figure(current, "weight", (), lambda: WF.weight_figure(result))
 
 
 @callback(Output("design-static-fig", "figure"), Output("design-tip", "children"),
@@ -678,7 +678,7 @@ def draw_static(current, index):
                      "design-tip-wte"),
                _stat("Tip twist", f"{_f(t.get('twist_deg'), 3)}°", "nose up positive",
                      "design-tip-twist")]
-    return _figure(current, result, "static", (index or 0,), lambda: WF.static_figure(result, index or 0)), tip
+    return _figure(current, "static", (index or 0,), lambda: WF.static_figure(result, index or 0)), tip
 
 
 def margin_case_options(result: dict) -> list[dict]:
@@ -733,7 +733,7 @@ def draw_lift(current):
     result, msg = _result_of(current)
     if not result:
         return WF.empty_figure(msg), []
-    return _figure(current, result, "lift", (), lambda: WF.lift_figure(result)), lift_caption(result)
+    return _figure(current, "lift", (), lambda: WF.lift_figure(result)), lift_caption(result)
 
 
 @callback(Output("design-margin-layer", "options"), Output("design-margin-layer", "value"),
@@ -761,7 +761,7 @@ def draw_margin(current, case, layer):
     if not result:
         return WF.empty_figure(msg)
     k = _case_index(result, case)
-    return _figure(current, result, "strain-margin", (k, layer or 0),
+    return _figure(current, "strain-margin", (k, layer or 0),
                    lambda: WF.strain_margin_figure(result, k, layer or 0))
 
 
@@ -773,7 +773,7 @@ def draw_buckling(current, case, skin):
     if not result:
         return WF.empty_figure(msg)
     k = _case_index(result, case)
-    return _figure(current, result, "buckling", (k, skin or "upper"),
+    return _figure(current, "buckling", (k, skin or "upper"),
                    lambda: WF.buckling_figure(result, k, skin or "upper"))
 
 
@@ -877,12 +877,9 @@ def show_sized_skins(template):
             _lower_same_options(bool(locked)), *flags, *flags)
 
 
-_REPLACE_KEYS = D.SKIN_THICKNESS_KEYS + D.ANGLE_KEYS
-
-
 @callback(
     Output("design-template", "data", allow_duplicate=True),
-    *[Output(VALUE_IDS[k], "value", allow_duplicate=True) for k in _REPLACE_KEYS],
+    *[Output(VALUE_IDS[k], "value", allow_duplicate=True) for k in LOCKABLE_KEYS],
     Output("design-load-message", "children", allow_duplicate=True),
     Output("design-load-message", "hidden", allow_duplicate=True),
     Output("design-load-message", "className", allow_duplicate=True),
@@ -899,7 +896,7 @@ def replace_sized_skins(n_clicks, template):
     try:
         values, template, notes = D.replace_sized_skins(template)
     except ValueError as exc:
-        return (no_update, *[no_update] * len(_REPLACE_KEYS),
+        return (no_update, *[no_update] * len(LOCKABLE_KEYS),
                 [html.Strong("Could not replace the sized skins: "), html.Span(_sentence(exc))],
                 False, "alert load-alert")
     lost = f" ({'; '.join(notes)})" if notes else ""
@@ -907,7 +904,7 @@ def replace_sized_skins(n_clicks, template):
         f"root {values['t-root']:g} in, tip {values['t-tip']:g} in — each layer at mid-chord of "
         f"the root and the tip; 0° {values['p0']:g} %, ±45° {values['p45']:g} % of their span "
         f"mean{lost}. Chordwise and higher-order thickness variation is dropped.")]
-    return (template, *[values[k] for k in _REPLACE_KEYS], message, False, "notice")
+    return (template, *[values[k] for k in LOCKABLE_KEYS], message, False, "notice")
 
 
 @callback(

@@ -50,6 +50,7 @@ import plotly.graph_objects as go
 from dash import Input, Output, State, callback, dash_table, dcc, html, no_update
 
 import engine.presets
+from engine.optimize import T_MIN_DEFAULT, SizingOptions
 from app.components import field as _field, card as _card, empty_figure as _empty_figure
 from app import designs as D
 from engine.spec import SpecError
@@ -75,12 +76,12 @@ LOAD_FACTORS_DEFAULT = "2.5, -1"
 AERO_LOADS = ("rigid", "elastic")
 ALPHA_MAX = 20.0                      # |alpha| of the fixed-angle cases, deg
 LIFT_FACTOR_MAX = 20.0                # g
-T_MIN_DEFAULT = {4: 0.005, 1: 0.020}  # in, the engine's defaults (SizingOptions.t_min = None)
-T_MAX_DEFAULT, T_LIMIT = 2.0, 10.0    # in
-THETA_DEFAULT, THETA_LIMIT = (-60.0, 60.0), 90.0            # deg
+_ENGINE_DEFAULTS = SizingOptions()
+T_MAX_DEFAULT, T_LIMIT = _ENGINE_DEFAULTS.t_max, 10.0                 # in
+THETA_DEFAULT, THETA_LIMIT = tuple(_ENGINE_DEFAULTS.theta_bounds), 90.0  # deg
 PLY_BOUNDS_DEFAULT = (10.0, 60.0)     # % of the skin thickness per layer (4 layers)
 PLY_DROP_MAX = 1.0                    # in/in
-FLUTTER_RATIO_DEFAULT, FLUTTER_RATIO_MAX = 8.0, 100.0
+FLUTTER_RATIO_DEFAULT, FLUTTER_RATIO_MAX = _ENGINE_DEFAULTS.flutter_ratio, 100.0
 WEIGHT_COLOR = "#1d5f8a"
 
 
@@ -169,7 +170,6 @@ def check_inputs(preset, family, layers, p0, p45, p90, constraints, load_factors
     without that constraint, the flutter ratio without flutter).  ``SizingOptions``'s
     own validation raises a plain ValueError (shown as "Invalid design or options").
     """
-    from engine.optimize import SizingOptions
     from engine.constraints import Allowables
 
     if not preset or preset not in wing_presets():
