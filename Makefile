@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 HOST   ?= 127.0.0.1
 PORT   ?= 8050
 
-.PHONY: run test bench venv sysdeps clean
+.PHONY: run test lint bench venv sysdeps clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -38,7 +38,13 @@ sysdeps:
 run: $(STAMP)
 	STEERWING_HOST=$(HOST) STEERWING_PORT=$(PORT) $(PY) -m app
 
-test: $(STAMP) sysdeps
+# The house rules: ruff (pyflakes, pycodestyle errors, import order) and the import
+# contracts of pyproject.toml (engine layers, no web stack in the engine, app layers).
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/lint-imports
+
+test: $(STAMP) sysdeps lint
 	$(PY) -m pytest -q
 
 bench: $(STAMP)

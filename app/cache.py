@@ -2,7 +2,7 @@
 
 The key is ``engine-run/<engine tag>/<design hash>``:
 
-* the design hash is ``engine.spec.design_hash(design)`` (a hash of the canonical
+* the design hash is ``engine.design.design_hash(design)`` (a hash of the canonical
   design JSON), so the same design entered twice, by any user or any worker process
   on the host, is solved once;
 * the engine tag is the package version plus a digest of the engine's source files
@@ -33,7 +33,7 @@ from typing import Any, Callable
 import diskcache
 
 import engine
-import engine.spec
+import engine.design
 
 from . import settings as _settings
 
@@ -99,8 +99,8 @@ def engine_tag() -> str:
 
 
 def cache_key(design: dict) -> str:
-    """The cache key of a design; raises ``engine.spec.SpecError`` for an invalid one."""
-    return f"engine-run/{engine_tag()}/{engine.spec.design_hash(design)}"
+    """The cache key of a design; raises ``engine.design.SpecError`` for an invalid one."""
+    return f"engine-run/{engine_tag()}/{engine.design.design_hash(design)}"
 
 
 def _through_cache(key: str, compute: Callable[[], Any]) -> tuple[Any, bool]:

@@ -32,7 +32,7 @@ the rest of 100 %, one total thickness per skin varying linearly from root to ti
 upper and lower skins share the layers and may differ in theta0 / theta1.
 
 Kept skins.  Skins the inputs cannot show — thicknesses as Legendre coefficients (the
-optimiser's sized designs, ``engine.optimize.SizingProblem.sized_design``), +45 and -45
+optimiser's sized designs, ``engine.sizing.problem.SizingProblem.sized_design``), +45 and -45
 layers of different thickness, ply shares varying over the span, upper and lower skins
 with different layers, layers with their own path or material, other ply angles — are
 not rejected: the template keeps them verbatim (``template["sized_skins"]``, see
@@ -44,7 +44,7 @@ the skins' reference paths theta0 / theta1 stay editable unless a layer has its 
 path or an angle is outside the inputs' bounds.  :func:`editable_skins` gives the
 nearest root/tip form — each layer's thickness at mid-chord (xi = 0) of the root
 (eta = -1) and the tip (eta = 1), evaluated from its Legendre series by
-``engine.wing.legendre_field``, the ply shares those of their span mean — for the
+``engine.structures.wing.legendre_field``, the ply shares those of their span mean — for the
 page's "Replace with editable skins".
 """
 from __future__ import annotations
@@ -59,9 +59,9 @@ import zlib
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-import engine.presets
-import engine.spec
-from engine.spec import SpecError
+import engine.design
+import engine.design.presets
+from engine.design import SpecError
 
 __all__ = [
     "Field", "FIELDS", "FIELD", "SLIDER_KEYS", "TEXT_KEYS", "DEFAULT_PRESET", "FormError",
@@ -357,9 +357,9 @@ def _same_number(a, b) -> bool:
 def wing_presets() -> list[str]:
     """Names of the engine's wing design presets (sorted)."""
     out = []
-    for name in engine.presets.design_names():
+    for name in engine.design.presets.design_names():
         try:
-            if engine.presets.load_design(name).get("kind") == "wing":
+            if engine.design.presets.load_design(name).get("kind") == "wing":
                 out.append(name)
         except (OSError, ValueError):
             continue
@@ -372,7 +372,7 @@ def preset_options() -> list[tuple[str, str | None]]:
     out = []
     for name in wing_presets():
         try:
-            check_design(engine.presets.load_design(name))
+            check_design(engine.design.presets.load_design(name))
             out.append((name, None))
         except (DesignFileError, OSError, ValueError) as exc:
             out.append((name, str(exc)))
@@ -381,7 +381,7 @@ def preset_options() -> list[tuple[str, str | None]]:
 
 def default_design() -> dict:
     """The page's starting design: the engine's tow-steered validation wing."""
-    return engine.presets.load_design(DEFAULT_PRESET)
+    return engine.design.presets.load_design(DEFAULT_PRESET)
 
 
 def structure_kind(template: Mapping | None) -> str:
@@ -499,14 +499,14 @@ def values_from_design(design: Mapping) -> tuple[dict, dict]:
 
     Raises :class:`DesignFileError` when the design uses something the page cannot
     show (a cranked planform, airfoil files, a solid plate of Legendre thickness, ...)
-    and ``engine.spec.SpecError`` when it is invalid.  Skins the inputs cannot show
+    and ``engine.design.SpecError`` when it is invalid.  Skins the inputs cannot show
     (Legendre thicknesses, per-layer paths, ply percentages that vary over the span,
     ...) are kept verbatim in ``template["sized_skins"]`` (module docstring, "Kept
     skins"); the thickness inputs then hold :func:`editable_skins`.  The values are not
     checked against the page's bounds (:func:`check_design` does that).
     """
     d = _screen(design)
-    canon = engine.spec.to_dict(engine.spec.from_dict(d))
+    canon = engine.design.to_dict(engine.design.from_dict(d))
     pf = canon["planform"]
     if "semispan" not in pf:
         raise DesignFileError("cranked planforms cannot be edited on this page yet")
@@ -601,7 +601,7 @@ def _keep_skins(raw: Mapping, canon: Mapping, reason: str) -> dict:
 
     ``raw`` is the design's own ``structure.skins`` (kept verbatim: ``upper`` and, if
     present, ``lower``; the material is the template's ``skin_material``), ``canon`` the
-    engine's canonical form of it (``engine.spec.to_dict``).  Besides the skins it
+    engine's canonical form of it (``engine.design.to_dict``).  Besides the skins it
     records the canonical reference paths (``angles``), whether the angle inputs may
     change them (``angles_editable``), why the inputs cannot show the skins
     (``reason``) and a one-line description (``summary``).
@@ -703,9 +703,9 @@ def editable_skins(template: Mapping) -> dict:
     of a template's kept skins, for "Replace with editable skins".
 
     Each layer's thickness at the root and the tip is the engine's evaluation of its
-    thickness law at mid-chord: ``engine.wing.legendre_field(c, 0, -1)`` and
+    thickness law at mid-chord: ``engine.structures.wing.legendre_field(c, 0, -1)`` and
     ``(c, 0, 1)`` with ``c`` the layer's coefficients (of the first segment; a root/tip
-    law through ``engine.wing.thickness_coefficients``), negative values taken as 0.
+    law through ``engine.structures.wing.thickness_coefficients``), negative values taken as 0.
     Layers are summed per page direction (:func:`_nearest_ply`), the upper and an own
     lower skin averaged (the page's skins share the layers).  ``t-root`` / ``t-tip`` are
     the totals, the ply shares those of the span mean (root + tip); everything clipped
@@ -713,7 +713,7 @@ def editable_skins(template: Mapping) -> dict:
     """
     import numpy as np
 
-    from engine.wing import legendre_field, thickness_coefficients
+    from engine.structures.wing import legendre_field, thickness_coefficients
 
     kept = sized_skins(template)
     if kept is None:
@@ -790,7 +790,7 @@ def build_design(values: Mapping, template: Mapping) -> dict:
     ``values`` maps the input keys (:data:`ALL_KEYS`) to their values; ``template`` is
     the rest of the design (from :func:`values_from_design`).  Raises
     :class:`FormError` naming the input of a bad value; the engine validates the rest
-    (``engine.spec.SpecError``).
+    (``engine.design.SpecError``).
     """
     template = dict(template or {})
     kind = structure_kind(template)
@@ -950,7 +950,7 @@ def check_design(design: Any) -> tuple[dict, dict, dict]:
     except FormError as exc:
         raise DesignFileError(f"outside the page's ranges: {exc}") from None
     try:
-        engine.spec.from_dict(built)
+        engine.design.from_dict(built)
     except SpecError as exc:
         raise DesignFileError(f"invalid design: {exc}") from None
     return built, values, template

@@ -33,12 +33,13 @@ _cache.configure(settings.results_dir)
 background_cache = diskcache.Cache(str(settings.callbacks_dir))
 background_callback_manager = DiskcacheManager(background_cache)
 
-# name="app" (the package, not __name__): Dash then imports the pages under their
-# canonical module names app.pages.<page>, so importing one again is a no-op.
+# use_pages without a pages folder: Dash does not scan and import the page files
+# itself; this module imports them below, once, after the app exists (which
+# `dash.register_page` requires), so each page module is the ordinary import.
 app = Dash(
     "app",
     use_pages=True,
-    pages_folder=str(PACKAGE_DIR / "pages"),
+    pages_folder="",
     assets_folder=str(REPO_DIR / "assets"),
     background_callback_manager=background_callback_manager,
     title="steerwing",
@@ -47,7 +48,7 @@ app = Dash(
 )
 server = app.server
 
-import app.pages as _pages  # noqa: E402,F401  (binds the page modules Dash loaded)
+from app.pages import design, home, optimise, panel, trades, verify  # noqa: E402,F401  (register the pages)
 
 
 def _nav() -> html.Nav:

@@ -152,9 +152,13 @@ def tow_path_curves(planform, theta0: float, theta1: float, n_paths: int = 14,
                     xc = x[i_in] + t * (x[i_out] - x[i_in])
                     tc = theta_deg[i_in] + t * (theta_deg[i_out] - theta_deg[i_in])
                     if front:
-                        ys.insert(0, yc); xs.insert(0, xc); ts.insert(0, tc)
+                        ys.insert(0, yc)
+                        xs.insert(0, xc)
+                        ts.insert(0, tc)
                     else:
-                        ys.append(yc); xs.append(xc); ts.append(tc)
+                        ys.append(yc)
+                        xs.append(xc)
+                        ts.append(tc)
             if len(ys) >= 2:
                 out.append({"x": np.array(xs), "y": np.array(ys), "theta": np.array(ts)})
     return out
@@ -647,7 +651,7 @@ def critical_case(result: Mapping) -> int:
 
 def critical_layer(case: Mapping) -> int:
     layers = (case.get("strain") or {}).get("layers") or []
-    ms = [float(l.get("min_margin")) if l.get("min_margin") is not None else math.inf for l in layers]
+    ms = [float(layer.get("min_margin")) if layer.get("min_margin") is not None else math.inf for layer in layers]
     return int(np.argmin(ms)) if ms else 0
 
 

@@ -28,8 +28,8 @@ def _timeit(fn, repeat):
 
 
 def bench_plate(repeat: int):
-    from engine import spec
-    from engine.plate import Plate
+    from engine import design as spec
+    from engine.structures.plate import Plate
     mat = {"E1": 22.15e6, "E2": 1.38e6, "G12": 0.86e6, "nu12": 0.321, "G13": 0.86e6,
            "G23": 0.49e6, "density": 0.058}
     rows = []
@@ -56,9 +56,9 @@ def bench_wing(repeat: int):
     """Tow-steered built-up wing (5 spars, 10 ribs, 4 steered layers per skin):
     assembly + static (2 load cases) + 10 modes, and the strain and panel-buckling
     margins of the static cases, in-process, per order (total = all of it)."""
-    from engine import spec
-    from engine.presets import load_design
-    from engine.wing_analysis import analyze
+    from engine import design as spec
+    from engine.analysis.wing import analyze
+    from engine.design.presets import load_design
     rows = []
     base = load_design("henson-tow-steered-wing")
     for order in (4, 6, 8, 10, 11, 12, 14):
@@ -76,9 +76,9 @@ def bench_aero(repeat: int):
     """Vortex lattice (business jet, 40 x 10 panels) and the full trimmed aeroelastic
     solution of the business jet at order 8 (build Ritz model + lattice + coupled loop)."""
     from bench.vlm_bench import bench_vlm
-    from engine import spec
-    from engine.presets import load_design
-    from engine.wing_analysis import analyze
+    from engine import design as spec
+    from engine.analysis.wing import analyze
+    from engine.design.presets import load_design
     rows = bench_vlm(repeat)
     d = load_design("business-jet")
     d.update(order=8, analyses=["aeroelastic"])
@@ -94,8 +94,8 @@ def bench_optimize():
     """Sizings of the business jet at order 8, 2.5 g and -1 g trimmed: the dissertation's
     case 6c (VAT, 4 layers, 27 + 2 variables, strain + flutter + ply %) on rigid and on
     elastic lattice loads, and case 6b with panel buckling (exact buckling derivatives)."""
-    from engine.optimize import SizingOptions, optimize
-    from engine.presets import load_design
+    from engine.design.presets import load_design
+    from engine.sizing import SizingOptions, optimize
     rows = []
     for label, kw in (("sizing 6c (VAT, 4 layers, strain+flutter+ply%), rigid loads",
                        dict(ply_percent_bounds=(0.1, 0.6))),
@@ -118,8 +118,8 @@ def bench_fe():
     import shutil
     if shutil.which("ccx") is None:
         return [{"case": "fe", "skipped": "ccx not installed"}]
+    from engine.design.presets import load_design
     from engine.fem.compare import compare
-    from engine.presets import load_design
     d = load_design("henson-tow-steered-wing")
     out = compare(d, 6.0, n_modes=6)
     t = out.get("timings_s", out.get("timings", {}))

@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 from typing import Sequence
 
-from engine import spec
+from engine import design as design_files
 
 EXIT_OK = 0
 EXIT_ERROR = 2
@@ -146,7 +146,7 @@ def _dump(obj, indent) -> str:
 # -- commands ----------------------------------------------------------------
 
 def _cmd_run(args) -> int:
-    design = spec.read_json(args.design)
+    design = design_files.read_json(args.design)
     import engine  # lazily: the engine's numerics are imported only to run
 
     run = getattr(engine, "run", None)
@@ -154,7 +154,7 @@ def _cmd_run(args) -> int:
         raise RuntimeError("engine.run is not available")
     try:
         results = run(design)
-    except spec.SpecError:
+    except design_files.SpecError:
         raise
     except Exception as e:  # noqa: BLE001 - reported as one line
         raise _Internal(e) from e
@@ -167,14 +167,14 @@ def _cmd_run(args) -> int:
 
 
 def _cmd_validate(args) -> int:
-    design = spec.load(args.design)
-    print(spec.canonical_json(design))
-    print(spec.design_hash(design))
+    design = design_files.load(args.design)
+    print(design_files.canonical_json(design))
+    print(design_files.design_hash(design))
     return EXIT_OK
 
 
 def _cmd_presets(args) -> int:
-    from engine import presets
+    from engine.design import presets
 
     if args.json:
         print(json.dumps({n: presets.laminate(n) for n in presets.laminate_names()}, indent=2))
@@ -194,23 +194,23 @@ def _cmd_presets(args) -> int:
 
 
 def _cmd_import_vsp(args) -> int:
-    from engine import presets
+    from engine.design import presets
     from engine.geometry.vsp import import_vsp
 
     try:
         base = presets.load_design(args.structure)
     except KeyError as e:
-        raise spec.SpecError("--structure", args.structure, str(e.args[0])) from None
+        raise design_files.SpecError("--structure", args.structure, str(e.args[0])) from None
     try:
         skeleton = import_vsp(args.csv, component=args.component)
-    except (OSError, spec.SpecError):
+    except (OSError, design_files.SpecError):
         raise
     except ValueError as e:  # DegenGeomError and malformed content: one line naming the line
         return _fail(str(e))
     design = {k: v for k, v in base.items() if k not in ("name", "planform", "notes")}
     design.update(skeleton)
     design["notes"] = f"planform imported from {args.csv}; structure from preset {args.structure}"
-    spec.from_dict(design)  # what we print must validate
+    design_files.from_dict(design)  # what we print must validate
     print(json.dumps(jsonable(design), indent=args.indent))
     return EXIT_OK
 
@@ -219,15 +219,15 @@ def _cmd_verify(args) -> int:
     import shutil
     if shutil.which("ccx") is None:
         return _fail("verify needs the CalculiX solver 'ccx' on the PATH (Debian: apt-get install calculix-ccx)")
-    design = spec.read_json(args.design)
-    if spec.from_dict(design).kind != "wing":
-        raise spec.SpecError("kind", design.get("kind"), "verify compares wing designs ('kind': 'wing')")
+    design = design_files.read_json(args.design)
+    if design_files.from_dict(design).kind != "wing":
+        raise design_files.SpecError("kind", design.get("kind"), "verify compares wing designs ('kind': 'wing')")
     if not args.element_size > 0:
-        raise spec.SpecError("--element-size", args.element_size, "an element size > 0 in")
+        raise design_files.SpecError("--element-size", args.element_size, "an element size > 0 in")
     from engine.fem.compare import compare
     try:
         out = compare(design, args.element_size, n_modes=args.modes)
-    except spec.SpecError:
+    except design_files.SpecError:
         raise
     except Exception as e:  # noqa: BLE001
         raise _Internal(e) from e
@@ -236,8 +236,9 @@ def _cmd_verify(args) -> int:
 
 
 def _cmd_trade(args) -> int:
-    from engine import trade
-    matrix = trade.load_matrix(args.matrix)
+    from engine.design.matrix import load_matrix
+    from engine.sizing import trade
+    matrix = load_matrix(args.matrix)
     if args.aero_loads:
         matrix["aero_loads"] = args.aero_loads
         for case in matrix.get("cases", []):
@@ -306,7 +307,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return e.code if isinstance(e.code, int) else EXIT_OK
     try:
         return _COMMANDS[args.command](args)
-    except spec.SpecError as e:
+    except design_files.SpecError as e:
         return _fail(str(e))
     except FileNotFoundError as e:
         return _fail(f"cannot read {e.filename!r}: no such file")

@@ -8,7 +8,7 @@ the same JSON as the CLI and the presets); it goes through the result cache
 from the cached result by one callback each, so a change redraws only what it affects:
 the planform only when the geometry changes, the 3D mode when the result or the mode
 selection changes, and so on.  Invalid inputs (:class:`app.designs.FormError`) and
-designs (``engine.spec.SpecError``) are reported in ``design-error`` and the last good
+designs (``engine.design.SpecError``) are reported in ``design-error`` and the last good
 figures stay.
 
 Designs: a preset (``design-preset``), a design file (``design-upload``; a malformed
@@ -53,22 +53,15 @@ import math
 from typing import Any
 
 import dash
-from dash import (Input, Output, State, callback, clientside_callback, ctx, dcc, html,
-                  no_update)
-
-from engine.spec import SpecError
+from dash import Input, Output, State, callback, clientside_callback, ctx, dcc, html, no_update
 
 from app import designs as D
 from app import wing_figures as WF
 from app.cache import cached_figure, run_with_info
+from engine.design import SpecError
 
 log = logging.getLogger(__name__)
 
-dash.register_page(
-    __name__, path="/design", name="Design", order=5, title="steerwing · design",
-    description=("A whole wing: planform, spars and ribs, tow-steered skins; mode shapes, "
-                 "static deflection and weight on every change."),
-)
 
 # --------------------------------------------------------------------------- ids
 
@@ -420,9 +413,9 @@ def _initial(d: str | None, preset: str | None):
             message = f"The shared link could not be opened — {_sentence(exc)} Showing the default design."
     elif preset is not None:
         if preset in D.wing_presets():
-            import engine.presets
+            import engine.design.presets
 
-            _built, values, template = D.check_design(engine.presets.load_design(preset))
+            _built, values, template = D.check_design(engine.design.presets.load_design(preset))
             return values, template, preset, None
         message = f"No wing preset named {preset!r}. Showing the default design."
     _built, values, template = D.check_design(D.default_design())
@@ -810,9 +803,9 @@ def load_design(preset, contents, filename):
                 return dict(values=unchanged, template=no_update, message=no_update,
                             message_hidden=no_update, message_class=no_update, preset=no_update,
                             contents=no_update)
-            import engine.presets
+            import engine.design.presets
 
-            design = engine.presets.load_design(preset)
+            design = engine.design.presets.load_design(preset)
             label = f"Loaded the preset {preset}"
             shown = preset
         _built, values, template = D.check_design(design)
@@ -1032,3 +1025,12 @@ for _gid, (_title, _fname) in GRAPHS.items():
         Input(f"{_gid}-png", "n_clicks"),
         prevent_initial_call=True,
     )
+
+
+# registered after `layout` is defined: `app.main` imports this module once the app exists
+dash.register_page(
+    __name__, path="/design", name="Design", order=5, title="steerwing · design",
+    description=("A whole wing: planform, spars and ribs, tow-steered skins; mode shapes, "
+                 "static deflection and weight on every change."),
+    layout=layout,
+)

@@ -4,11 +4,6 @@ from __future__ import annotations
 import dash
 from dash import dcc, html
 
-dash.register_page(
-    __name__, path="/", name="Home", order=0, title="steerwing",
-    description="Tow-steered composite wing design: Ritz structures, modes, buckling.",
-)
-
 PLANNED = [
     ("Design", "flight condition, rigid and elastic lift, strain and buckling margins "
                "(the Design page already has the planform, structure, laminates, modes, "
@@ -68,3 +63,11 @@ def layout(**_query):
                     "under λ × (Nx, Ny, Nxy)."),
         ]),
     ])
+
+
+# registered after `layout` is defined: `app.main` imports this module once the app exists
+dash.register_page(
+    __name__, path="/", name="Home", order=0, title="steerwing",
+    description="Tow-steered composite wing design: Ritz structures, modes, buckling.",
+    layout=layout,
+)

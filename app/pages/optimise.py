@@ -1,4 +1,4 @@
-"""Optimise page: minimum skin weight sizing of a wing preset (:func:`engine.optimize.optimize`).
+"""Optimise page: minimum skin weight sizing of a wing preset (:func:`engine.sizing.optimize`).
 
 Pick a wing preset, a laminate family (UD / UDrot / VAT), one layer with fixed ply
 percentages or four layers, the constraint groups, the loads — trimmed load factors
@@ -49,19 +49,17 @@ import numpy as np
 import plotly.graph_objects as go
 from dash import Input, Output, State, callback, dash_table, dcc, html, no_update
 
-import engine.presets
-from engine.optimize import T_MIN_DEFAULT, SizingOptions
-from app.components import field as _field, card as _card, empty_figure as _empty_figure
+import engine.design.presets
 from app import designs as D
-from engine.spec import SpecError
+from app.components import card as _card
+from app.components import empty_figure as _empty_figure
+from app.components import field as _field
+from app.forms import FormError, number, parse_angles, parse_load_factors, whole
+from engine.design import SpecError
+from engine.sizing import T_MIN_DEFAULT, SizingOptions
 
 log = logging.getLogger(__name__)
 
-dash.register_page(
-    __name__, path="/optimise", name="Optimise", order=30, title="steerwing · optimise",
-    description=("Minimum skin weight sizing of a wing (UD, UDrot or VAT skins) under strain, "
-                 "flutter, ply-percentage and panel-buckling constraints, with live history."),
-)
 
 DEFAULT_PRESET = "business-jet"
 FAMILIES = ("UD", "UDrot", "VAT")
@@ -74,7 +72,6 @@ MAXITER_DEFAULT, MAXITER_MIN, MAXITER_MAX = 100, 1, 1000
 PLY_DEFAULT = (60, 30, 10)
 LOAD_FACTORS_DEFAULT = "2.5, -1"
 AERO_LOADS = ("rigid", "elastic")
-ALPHA_MAX = 20.0                      # |alpha| of the fixed-angle cases, deg
 LIFT_FACTOR_MAX = 20.0                # g
 _ENGINE_DEFAULTS = SizingOptions()
 T_MAX_DEFAULT, T_LIMIT = _ENGINE_DEFAULTS.t_max, 10.0                 # in
@@ -85,74 +82,8 @@ FLUTTER_RATIO_DEFAULT, FLUTTER_RATIO_MAX = _ENGINE_DEFAULTS.flutter_ratio, 100.0
 WEIGHT_COLOR = "#1d5f8a"
 
 
-class FormError(ValueError):
-    """An input is empty or out of range."""
-
-
 def wing_presets() -> list[str]:
     return D.wing_presets()
-
-
-def _parse_list(text, what: str, unit: str, ok, bound: str) -> tuple[float, ...]:
-    """Comma- or semicolon-separated numbers; each must pass ``ok``; empty -> ``()``."""
-    if text is None or not str(text).strip():
-        return ()
-    out = []
-    for part in str(text).replace(";", ",").split(","):
-        part = part.strip()
-        if not part:
-            continue
-        try:
-            v = float(part)
-        except ValueError:
-            raise FormError(f"{what} {part!r} is not a number{unit}") from None
-        if not math.isfinite(v) or not ok(v):
-            raise FormError(f"{bound}, got {part!r}")
-        out.append(v)
-    return tuple(out)
-
-
-def parse_load_factors(text) -> tuple[float, ...]:
-    """``"2.5, -1"`` -> ``(2.5, -1.0)``; empty -> ``()``; :class:`FormError` otherwise."""
-    return _parse_list(text, "load factor", "", lambda n: n != 0 and abs(n) <= 20,
-                       "load factors must be non-zero and within ±20 g")
-
-
-def parse_angles(text) -> tuple[float, ...]:
-    """``"2, 4"`` -> ``(2.0, 4.0)`` (deg); empty -> ``()``; :class:`FormError` otherwise."""
-    return _parse_list(text, "angle of attack", " (degrees)", lambda a: abs(a) <= ALPHA_MAX,
-                       f"angles of attack must be within ±{ALPHA_MAX:g}°")
-
-
-def _number(v, what, unit="", lo=None, hi=None, lo_open=False, optional=False):
-    """A float within [lo, hi] (``(lo, hi]`` with ``lo_open``); None when empty and
-    ``optional``; :class:`FormError` otherwise."""
-    if v is None or (isinstance(v, str) and not v.strip()):
-        if optional:
-            return None
-        raise FormError(f"{what} is empty")
-    try:
-        x = float(v)
-    except (TypeError, ValueError):
-        raise FormError(f"{what} is not a number, got {v!r}") from None
-    u = unit if unit in ("", "°") else f" {unit}"
-    if not math.isfinite(x):
-        raise FormError(f"{what} must be a finite number")
-    if lo is not None and (x <= lo if lo_open else x < lo):
-        raise FormError(f"{what} must be {'>' if lo_open else '≥'} {lo:g}{u}, got {x:g}{u}")
-    if hi is not None and x > hi:
-        raise FormError(f"{what} must be ≤ {hi:g}{u}, got {x:g}{u}")
-    return x
-
-
-def _whole(v, lo, hi, what) -> int:
-    try:
-        n = float(v)
-    except (TypeError, ValueError):
-        raise FormError(f"{what} is empty or not a number") from None
-    if not math.isfinite(n) or not n.is_integer() or not lo <= n <= hi:
-        raise FormError(f"{what} must be a whole number from {lo} to {hi}, got {v!r}")
-    return int(n)
 
 
 def check_inputs(preset, family, layers, p0, p45, p90, constraints, load_factors, design_loads,
@@ -170,13 +101,13 @@ def check_inputs(preset, family, layers, p0, p45, p90, constraints, load_factors
     without that constraint, the flutter ratio without flutter).  ``SizingOptions``'s
     own validation raises a plain ValueError (shown as "Invalid design or options").
     """
-    from engine.constraints import Allowables
+    from engine.structures.allowables import Allowables
 
     if not preset or preset not in wing_presets():
         raise FormError("choose a wing preset")
     if family not in FAMILIES:
         raise FormError(f"laminate family must be one of {', '.join(FAMILIES)}")
-    n_layers = _whole(layers, 1, 4, "number of layers")
+    n_layers = whole(layers, 1, 4, "number of layers")
     if n_layers not in (1, 4):
         raise FormError("number of layers must be 1 or 4")
     plies = (60.0, 30.0, 10.0)
@@ -196,7 +127,7 @@ def check_inputs(preset, family, layers, p0, p45, p90, constraints, load_factors
     if kind not in AERO_LOADS:
         raise FormError(f"aero loads must be rigid or elastic, got {aero_loads!r}")
     alphas = parse_angles(alpha_cases)
-    lift_n = _number(lift_factor, "lift-requirement load factor", "g", 0.0, LIFT_FACTOR_MAX,
+    lift_n = number(lift_factor, "lift-requirement load factor", "g", 0.0, LIFT_FACTOR_MAX,
                      lo_open=True, optional=True)
     if lift_n is not None and not alphas:
         raise FormError("the lift requirement (L ≥ n W/2) applies to the fixed angles of attack: "
@@ -207,8 +138,8 @@ def check_inputs(preset, family, layers, p0, p45, p90, constraints, load_factors
         raise FormError("elastic aero loads apply to the load factors and angles of attack: "
                         "enter some, or choose rigid loads")
     # bounds
-    t_lo = _number(t_min, "minimum gauge t_min", "in", 0.0, T_LIMIT, lo_open=True, optional=True)
-    t_hi = _number(t_max, "maximum thickness t_max", "in", 0.0, T_LIMIT, lo_open=True)
+    t_lo = number(t_min, "minimum gauge t_min", "in", 0.0, T_LIMIT, lo_open=True, optional=True)
+    t_hi = number(t_max, "maximum thickness t_max", "in", 0.0, T_LIMIT, lo_open=True)
     gauge = t_lo if t_lo is not None else T_MIN_DEFAULT[n_layers]
     if n_layers == 1:   # one layer: its thinnest ply at the gauge sets the total
         share = min(s for s in (plies[0], plies[1] / 2, plies[2]) if s > 0) / 100.0
@@ -220,32 +151,32 @@ def check_inputs(preset, family, layers, p0, p45, p90, constraints, load_factors
         raise FormError(f"the maximum thickness t_max ({t_hi:g} in) must be greater than {what}")
     theta = THETA_DEFAULT
     if family != "UD":
-        lo = _number(theta_low, "fibre-angle lower bound θ low", "°", -THETA_LIMIT, THETA_LIMIT)
-        hi = _number(theta_high, "fibre-angle upper bound θ high", "°", -THETA_LIMIT, THETA_LIMIT)
+        lo = number(theta_low, "fibre-angle lower bound θ low", "°", -THETA_LIMIT, THETA_LIMIT)
+        hi = number(theta_high, "fibre-angle upper bound θ high", "°", -THETA_LIMIT, THETA_LIMIT)
         if not lo < hi:
             raise FormError(f"fibre-angle bounds: θ low ({lo:g}°) must be less than θ high ({hi:g}°)")
         theta = (lo, hi)
     ply_bounds = None
     if "ply_percent" in cons and n_layers == 4:
-        pl = _number(ply_low, "ply-percentage lower bound", "%", 0.0, 100.0)
-        ph = _number(ply_high, "ply-percentage upper bound", "%", 0.0, 100.0)
+        pl = number(ply_low, "ply-percentage lower bound", "%", 0.0, 100.0)
+        ph = number(ply_high, "ply-percentage upper bound", "%", 0.0, 100.0)
         if not pl < ph:
             raise FormError(f"ply-percentage bounds: low ({pl:g} %) must be less than high ({ph:g} %)")
         if not pl <= 25.0 <= ph:   # four layers share 100 %: each at most low, at least high
             raise FormError(f"ply-percentage bounds {pl:g}–{ph:g} % cannot be met by four layers "
                             "(0/+45/−45/90) summing to 100 %: low must be ≤ 25 % and high ≥ 25 %")
         ply_bounds = (pl / 100.0, ph / 100.0)
-    drop = _number(ply_drop, "ply-drop rate limit", "in/in", 0.0, PLY_DROP_MAX, lo_open=True,
+    drop = number(ply_drop, "ply-drop rate limit", "in/in", 0.0, PLY_DROP_MAX, lo_open=True,
                    optional=True)
     ratio = FLUTTER_RATIO_DEFAULT
     if "flutter" in cons:
-        ratio = _number(flutter_ratio, "flutter ratio (torsion/bending eigenvalues)", "", 1.0,
+        ratio = number(flutter_ratio, "flutter ratio (torsion/bending eigenvalues)", "", 1.0,
                         FLUTTER_RATIO_MAX, lo_open=True)
-    kd = _number(knockdown, "strain knockdown", "", 0.0, 1.0, lo_open=True)
-    nt_i = _whole(nt, 2, 3, "thickness order")
-    order_i = _whole(order, ORDER_MIN, ORDER_MAX, "Ritz order")
-    maxiter_i = _whole(maxiter, MAXITER_MIN, MAXITER_MAX, "max iterations")
-    design = engine.presets.load_design(preset)
+    kd = number(knockdown, "strain knockdown", "", 0.0, 1.0, lo_open=True)
+    nt_i = whole(nt, 2, 3, "thickness order")
+    order_i = whole(order, ORDER_MIN, ORDER_MAX, "Ritz order")
+    maxiter_i = whole(maxiter, MAXITER_MIN, MAXITER_MAX, "max iterations")
+    design = engine.design.presets.load_design(preset)
     design["order"] = order_i
     if aero and not design.get("flight"):
         raise FormError(f"the preset {preset} has no flight section, so it cannot be trimmed at "
@@ -664,7 +595,7 @@ def _ply_bounds_block(layers, constraints):
 )
 def _run(set_progress, n_clicks, preset, family, layers, p0, p45, p90, constraints,
          load_factors, design_loads, nt, order, maxiter, links, **options):
-    from engine.optimize import optimize
+    from engine.sizing import optimize
 
     keep = dict(result=no_update, actions_hidden=no_update, href=no_update, table=no_update,
                 figure=no_update, store=no_update, design_hidden=no_update, design=no_update)
@@ -744,3 +675,12 @@ def _download_design(n_clicks, design, preset):
     import json
     return dcc.send_string(json.dumps(design, indent=1), f"{preset or 'wing'}-sized.json",
                            type="application/json")
+
+
+# registered after `layout` is defined: `app.main` imports this module once the app exists
+dash.register_page(
+    __name__, path="/optimise", name="Optimise", order=30, title="steerwing · optimise",
+    description=("Minimum skin weight sizing of a wing (UD, UDrot or VAT skins) under strain, "
+                 "flutter, ply-percentage and panel-buckling constraints, with live history."),
+    layout=layout,
+)

@@ -3,7 +3,7 @@
 The form builds a design file (the same JSON as the CLI and the tests), the Run
 button sends it through the result cache (:func:`app.cache.run_with_info`), and the
 page shows the buckling factors, natural frequencies, DOF count, solve time and the
-mode shapes.  Invalid designs (``engine.spec.SpecError``) are reported in an alert.
+mode shapes.  Invalid designs (``engine.design.SpecError``) are reported in an alert.
 
 Stable element ids (tests and docs rely on them): ``panel-run``, ``panel-order``,
 ``panel-nx``, ``panel-error``, ``panel-buckling-table``, ``panel-freq-table``,
@@ -21,19 +21,14 @@ from typing import Any
 import dash
 from dash import Input, Output, State, callback, dash_table, dcc, html, no_update
 
-from engine.spec import SpecError
-
-from app.components import field as _field, card as _card
 from app import figures
 from app.cache import run_with_info
+from app.components import card as _card
+from app.components import field as _field
+from engine.design import SpecError
 
 log = logging.getLogger(__name__)
 
-dash.register_page(
-    __name__, path="/panel", name="Panel", order=10, title="steerwing · panel",
-    description=("A single quadrilateral laminated panel, straight or tow-steered: "
-                 "buckling factors, natural frequencies and mode shapes."),
-)
 
 # --------------------------------------------------------------------------- defaults
 
@@ -622,3 +617,12 @@ def download_design(_clicks, design):
     name = "".join(c if c.isalnum() or c in "-_" else "_" for c in design.get("name", "panel"))
     return dict(content=json.dumps(design, indent=2), filename=f"{name or 'panel'}.json",
                 type="application/json")
+
+
+# registered after `layout` is defined: `app.main` imports this module once the app exists
+dash.register_page(
+    __name__, path="/panel", name="Panel", order=10, title="steerwing · panel",
+    description=("A single quadrilateral laminated panel, straight or tow-steered: "
+                 "buckling factors, natural frequencies and mode shapes."),
+    layout=layout,
+)

@@ -1,4 +1,4 @@
-"""Trades page: a matrix of sizing cases of one wing (:mod:`engine.trade`) as a table.
+"""Trades page: a matrix of sizing cases of one wing (:mod:`engine.sizing.trade`) as a table.
 
 Either a preset matrix (``henson-table-6-3``: the dissertation's Table 6-3, 18 cases;
 about 30 s at Ritz order 8 with two processes, order 6 is a quick run) or a user sweep
@@ -6,15 +6,15 @@ built on the page: laminate families x numbers of layers (x spar counts), on one
 preset, with one constraint set and loads (trimmed load factors on rigid or elastic
 vortex-lattice loads, the matrix key ``aero_loads``; a preset keeps its own).  The
 matrix runs in a background callback
-(the app's ``DiskcacheManager``) through :func:`engine.trade.run_matrix`; the progress
+(the app's ``DiskcacheManager``) through :func:`engine.sizing.trade.run_matrix`; the progress
 bar and the table fill case by case, Cancel stops the job.
 
-The table is sortable and filterable (headers with units, :data:`engine.trade.UNITS`;
-every column of :data:`engine.trade.COLUMNS`, including the aero loads, the buckling
+The table is sortable and filterable (headers with units, :data:`engine.sizing.trade.UNITS`;
+every column of :data:`engine.sizing.trade.COLUMNS`, including the aero loads, the buckling
 and lift constraint maxima, the minimum panel-buckling factor and the angle of attack
 of each aerodynamic case), the bar chart compares the
 total skin weight per case coloured by laminate (hatched: not converged / infeasible),
-and "Export CSV" downloads :func:`engine.trade.to_csv` (units in the headers, text cells
+and "Export CSV" downloads :func:`engine.sizing.trade.to_csv` (units in the headers, text cells
 neutralised against spreadsheet formula injection).
 
 Stable ids: ``trade-preset``, ``trade-order``, ``trade-run``, ``trade-cancel``,
@@ -36,18 +36,18 @@ import plotly.graph_objects as go
 from dash import Input, Output, State, callback, dash_table, dcc, html, no_update
 from dash.dash_table.Format import Format, Scheme
 
-import engine.trade as T
-from app.components import field as _field, card as _card, empty_figure as _empty_figure
+import engine.design.matrix as M
+import engine.sizing.trade as T
 from app import designs as D
-from engine.spec import SpecError
+from app import forms
+from app.components import card as _card
+from app.components import empty_figure as _empty_figure
+from app.components import field as _field
+from app.forms import FormError, whole
+from engine.design import SpecError
 
 log = logging.getLogger(__name__)
 
-dash.register_page(
-    __name__, path="/trades", name="Trades", order=40, title="steerwing · trades",
-    description=("Trade studies: a matrix of skin sizings (laminate family, layers, spars, "
-                 "constraints) in parallel, as a sortable table, a weight chart and CSV."),
-)
 
 SWEEP = "__sweep__"
 DEFAULT_MATRIX = "henson-table-6-3"
@@ -61,7 +61,7 @@ MAX_CASES = 60
 MAX_PROCESSES = max(1, min(4, os.cpu_count() or 1))
 
 AERO_LOADS = ("rigid", "elastic")
-LABELS = {   # header text; units are appended from engine.trade.UNITS (see label())
+LABELS = {   # header text; units are appended from engine.sizing.trade.UNITS (see label())
     "case": "Case", "laminate": "Laminate", "n_layers": "Layers", "variables": "Variables",
     "constraints": "Constraints", "aero_loads": "Aero loads", "weight_upper_lb": "Upper weight",
     "weight_lower_lb": "Lower weight", "weight_total_lb": "Total weight",
@@ -85,37 +85,20 @@ def label(column: str) -> str:
     return f"{text} ({unit})" if unit else text
 
 
-class FormError(ValueError):
-    """An input is empty or out of range."""
-
-
 def matrix_options() -> list[dict]:
     out = []
-    for name in T.trade_names():
+    for name in M.trade_names():
         try:
-            n = len(T.load_matrix(name).get("cases", []))
+            n = len(M.load_matrix(name).get("cases", []))
         except (OSError, ValueError):
             continue
         out.append({"label": f"{name} ({n} cases)", "value": name})
     return out + [{"label": "User sweep (below)", "value": SWEEP}]
 
 
-def _whole(v, lo, hi, what) -> int:
-    try:
-        n = float(v)
-    except (TypeError, ValueError):
-        raise FormError(f"{what} is empty or not a number") from None
-    if not math.isfinite(n) or not n.is_integer() or not lo <= n <= hi:
-        raise FormError(f"{what} must be a whole number from {lo} to {hi}, got {v!r}")
-    return int(n)
-
-
 def parse_load_factors(text) -> list[float]:
-    from app.pages.optimise import FormError as OptFormError, parse_load_factors as plf
-    try:
-        return list(plf(text))
-    except OptFormError as exc:
-        raise FormError(str(exc)) from None
+    """The sweep's load factors as a list (`app.forms.parse_load_factors`)."""
+    return list(forms.parse_load_factors(text))
 
 
 def parse_spars(text) -> list[int | None]:
@@ -125,7 +108,7 @@ def parse_spars(text) -> list[int | None]:
     out = []
     for part in str(text).split(","):
         if part.strip():
-            out.append(_whole(part.strip(), 2, 8, "spar count"))
+            out.append(whole(part.strip(), 2, 8, "spar count"))
     return out or [None]
 
 
@@ -135,11 +118,11 @@ def build_matrices(preset, order, design, families, layers, spars, constraints, 
 
     ``aero_loads`` ("rigid" / "elastic") applies to a sweep's load factors; a preset
     matrix keeps its own."""
-    order_i = _whole(order, ORDER_MIN, ORDER_MAX, "Ritz order")
+    order_i = whole(order, ORDER_MIN, ORDER_MAX, "Ritz order")
     if preset and preset != SWEEP:
-        if preset not in T.trade_names():
+        if preset not in M.trade_names():
             raise FormError("choose a trade matrix")
-        m = T.load_matrix(preset)
+        m = M.load_matrix(preset)
         m["order"] = order_i
         return [m]
     if design not in D.wing_presets():
@@ -158,14 +141,14 @@ def build_matrices(preset, order, design, families, layers, spars, constraints, 
     if kind == "elastic" and not factors:
         raise FormError("elastic aero loads apply to the load factors: enter load factors, or "
                         "choose rigid loads")
-    import engine.presets
-    d = engine.presets.load_design(design)
+    import engine.design.presets
+    d = engine.design.presets.load_design(design)
     if factors and not d.get("flight"):
         raise FormError(f"the preset {design} has no flight section: clear the load factors to "
                         "size it for its load cases")
     if not factors and not d.get("load_cases"):
         raise FormError(f"the preset {design} has no load cases: enter load factors")
-    nt_i = _whole(nt, 2, 3, "thickness order")
+    nt_i = whole(nt, 2, 3, "thickness order")
     counts = parse_spars(spars)
     if len(fams) * len(lays) * len(counts) > MAX_CASES:
         raise FormError(f"the sweep has more than {MAX_CASES} cases")
@@ -419,7 +402,7 @@ def _run(set_progress, n_clicks, preset, order, processes, design, families, lay
     keep = dict(table=no_update, figure=no_update, store=no_update)
     t0 = time.perf_counter()
     try:
-        n_proc = _whole(processes, 1, MAX_PROCESSES, "processes")
+        n_proc = whole(processes, 1, MAX_PROCESSES, "processes")
         matrices = build_matrices(preset, order, design, families, layers, spars, constraints,
                                   load_factors, nt, n_proc, aero_loads)
         total = sum(len(m["cases"]) for m in matrices)
@@ -476,3 +459,12 @@ def _export(n_clicks, rows):
     if not n_clicks or not rows:
         return no_update
     return dcc.send_string(T.to_csv(rows), "trade-matrix.csv", type="text/csv")
+
+
+# registered after `layout` is defined: `app.main` imports this module once the app exists
+dash.register_page(
+    __name__, path="/trades", name="Trades", order=40, title="steerwing · trades",
+    description=("Trade studies: a matrix of skin sizings (laminate family, layers, spars, "
+                 "constraints) in parallel, as a sortable table, a weight chart and CSV."),
+    layout=layout,
+)

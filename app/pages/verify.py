@@ -23,18 +23,13 @@ import dash
 import plotly.graph_objects as go
 from dash import Input, Output, State, callback, dcc, html, no_update
 
-from app.components import field as _field, card as _card
+from app.components import card as _card
+from app.components import field as _field
 from app.designs import wing_presets
-import engine.presets
-from engine.spec import SpecError
+from engine.design import SpecError
 
 log = logging.getLogger(__name__)
 
-dash.register_page(
-    __name__, path="/verify", name="Verify", order=20, title="steerwing · verify",
-    description=("The Ritz equivalent plate of a wing preset against its CalculiX shell "
-                 "model: frequencies, mode matching (MAC), tip deflections, masses."),
-)
 
 DEFAULT_PRESET = "henson-trapezoidal-plate"
 ELEMENT_SIZE_DEFAULT, ELEMENT_SIZE_MIN, ELEMENT_SIZE_MAX = 6, 2, 24
@@ -249,11 +244,11 @@ def edge_figure(cases) -> go.Figure:
     palette = ["#1f5f8b", "#c2571a", "#3b7d3b", "#7a4b9a"]
     for k, case in enumerate(cases):
         col = palette[k % len(palette)]
-        for key, dash, name in (("le_line", "solid", "LE"), ("te_line", "dot", "TE")):
+        for key, line_dash, name in (("le_line", "solid", "LE"), ("te_line", "dot", "TE")):
             ln = case.get(key)
             if not ln:
                 continue
-            fig.add_trace(go.Scatter(x=ln["y"], y=ln["ritz"], mode="lines", line=dict(color=col, dash=dash),
+            fig.add_trace(go.Scatter(x=ln["y"], y=ln["ritz"], mode="lines", line=dict(color=col, dash=line_dash),
                                      name=f"{case['name']} {name} Ritz",
                                      hovertemplate="y = %{x:.1f} in<br>w = %{y:.4g} in<extra>Ritz</extra>"))
             fig.add_trace(go.Scatter(x=ln["y"], y=ln["fe"], mode="markers", marker=dict(color=col, size=6,
@@ -297,13 +292,13 @@ def summary(result: dict) -> list:
 
 def run_comparison(preset: str, element_size: float, n_modes: int, progress=None) -> dict:
     """compare() of a preset in stages (CalculiX, Ritz, matching), reporting each."""
+    import engine.design
     from engine.fem.calculix_wing import solve_wing
     from engine.fem.compare import compare, ritz_side
-    import engine.spec
 
     say = progress or (lambda _msg: None)
-    design = engine.presets.load_design(preset)
-    engine.spec.from_dict(design)  # SpecError before ccx runs
+    design = engine.design.presets.load_design(preset)
+    engine.design.from_dict(design)  # SpecError before ccx runs
     t0 = time.perf_counter()
     say(f"Running CalculiX on {preset} (element size {element_size:g} in, {n_modes} modes)…")
     fe = solve_wing(design, element_size, n_modes=n_modes)
@@ -366,3 +361,12 @@ def _run(set_progress, n_clicks, preset, element_size, n_modes):
           Input("verify-cancel", "n_clicks"), prevent_initial_call=True)
 def _cancelled(n_clicks):
     return "Cancelled." if n_clicks else no_update
+
+
+# registered after `layout` is defined: `app.main` imports this module once the app exists
+dash.register_page(
+    __name__, path="/verify", name="Verify", order=20, title="steerwing · verify",
+    description=("The Ritz equivalent plate of a wing preset against its CalculiX shell "
+                 "model: frequencies, mode matching (MAC), tip deflections, masses."),
+    layout=layout,
+)

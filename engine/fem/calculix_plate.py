@@ -11,7 +11,7 @@ Mesh: nx * ny S8R shells on the bilinear map of the four corners (xi along edge 
 eta along edge 4 -> 1 reversed, i.e. the usual isoparametric square).  Each element
 has its own composite section: one layer per ply, bottom to top, at the fibre angle
 of the ply's tow path evaluated at the element's area centroid
-(``engine.fiberpath.LinearTowPath`` about the panel's area centroid; default
+(``engine.structures.fiberpath.LinearTowPath`` about the panel's area centroid; default
 characteristic distance d = half the extent of the corners projected on x').
 
 Boundary conditions (design-file sense, edge k = corner k -> corner k+1):
@@ -60,7 +60,7 @@ from pathlib import Path
 
 import numpy as np
 
-from engine.fiberpath import LinearTowPath
+from engine.structures.fiberpath import LinearTowPath
 
 G_INCH = 386.088          # in/s^2: mass density = weight density / G_INCH
 ELEMENT_TYPE = "S8R"

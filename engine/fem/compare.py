@@ -37,12 +37,12 @@ import time
 
 import numpy as np
 
-import engine
-from engine import spec as _spec
+from engine import design as design_files
+from engine.analysis import run
 from engine.fem.calculix_wing import solve_wing
-from engine.ritz import solvers
-from engine.wing import mode_labels, mode_participation
-from engine.wing_analysis import build_model
+from engine.structures.from_design import build_model
+from engine.structures.modes import mode_labels, mode_participation
+from engine.structures.ritz import solvers
 
 __all__ = ["compare", "ritz_side", "mac_matrix", "match_modes", "ritz_displacements"]
 
@@ -80,10 +80,10 @@ def ritz_side(design: dict, n_modes: int, order: int | None = None) -> dict:
         d["order"] = int(order)
     d["n_modes"] = int(n_modes)
     t0 = time.perf_counter()
-    res = engine.run(d)
+    res = run(d)
     t_run = time.perf_counter() - t0
     t0 = time.perf_counter()
-    model = build_model(_spec.from_dict(d))
+    model = build_model(design_files.from_dict(d))
     # refined eigenpairs: WingModel.modes (dense gvx, no refinement) carries relative
     # errors up to 5e-4 on the thin trapezoidal plate (cond(K) ~ 2e10) that change with
     # the number of modes asked and the thread count; one subspace inverse iteration
@@ -187,8 +187,8 @@ def compare(design: dict, element_size: float, n_modes: int = 10, order: int | N
         static.append(ent)
     # lines and strains need the Ritz static solution at the FE points
     if res.get("static"):
-        from engine.wing_analysis import load_vector
-        d = _spec.from_dict({**design, "order": ritz["order"]})
+        from engine.structures.from_design import load_vector
+        d = design_files.from_dict({**design, "order": ritz["order"]})
         Fr = np.column_stack([load_vector(model, pf, c) for c in d.load_cases])
         Qs = model.solve(Fr)
         for k, (ent, c_fe) in enumerate(zip(static, fe["static"])):

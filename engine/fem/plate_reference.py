@@ -50,11 +50,19 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
-from engine.fem.calculix_plate import (BUCKLE_ACCEPT, BUCKLE_TARGET, ELEMENT_TYPE, G_INCH, _is_isotropic,
-                                       ccx_version, laminate_abd, polygon_centroid, resolve_inplane,
-                                       solve_plate, tow_path)
+from engine.fem.calculix_plate import (
+    BUCKLE_ACCEPT,
+    BUCKLE_TARGET,
+    ELEMENT_TYPE,
+    G_INCH,
+    _is_isotropic,
+    ccx_version,
+    laminate_abd,
+    polygon_centroid,
+    resolve_inplane,
+    solve_plate,
+    tow_path,
+)
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_OUT = REPO / "tests" / "data" / "plate_fe_reference.json"

@@ -1,8 +1,8 @@
 """Structured finite-element mesh of a wing design (the FE twin of the Ritz model).
 
 ``build_wing_mesh(design, element_size)`` turns a wing design file (the dict of
-``engine.wingspec``) into nodes and element groups that describe *the same wing* as
-``engine.wing_analysis.build_model``:
+``engine.design.wing``) into nodes and element groups that describe *the same wing* as
+``engine.structures.from_design.build_model``:
 
 * Skins (kind ``builtup`` / ``core``): one shell surface per skin with its nodes on
   the airfoil surface, z = ``planform.surface_z(y, s, "upper"|"lower")`` at the
@@ -59,12 +59,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from engine import spec as _spec
+from engine import design as design_files
 from engine.geometry.planform import Planform
 from engine.geometry.substructure import Ribs, Spars
-from engine.ritz.mapping import BilinearMap
-from engine.wing import legendre_field
-from engine.wing_analysis import _angle_field, _coeffs
+from engine.structures.from_design import segment_thickness, wing_angle_field
+from engine.structures.ritz.mapping import BilinearMap
+from engine.structures.wing import legendre_field
 
 __all__ = ["ElementGroup", "WingMesh", "build_wing_mesh", "material_dict", "shape_quad", "shape_line",
            "CLOSED_EDGE_DEPTH", "FAMILIES"]
@@ -258,7 +258,7 @@ class WingMesh:
 
     def mass_breakdown(self) -> dict:
         """Weight (lb) by component (skins, spars, ribs, core, solid, total) -- the
-        FE counterpart of wing_analysis.weight_breakdown -- plus the skins' weight
+        FE counterpart of engine.structures.weight.weight_breakdown -- plus the skins' weight
         with their planform-projected area (the Ritz model integrates over the
         planform) for the diagnosis of a difference."""
         out = {"skins": 0.0, "spars": 0.0, "ribs": 0.0, "core": 0.0, "solid": 0.0,
@@ -334,7 +334,7 @@ class WingMesh:
         return F
 
     def load_case_forces(self, case) -> np.ndarray:
-        """Nodal z forces (N,) of a wingspec.LoadCase."""
+        """Nodal z forces (N,) of an engine.design.wing.LoadCase."""
         F = np.zeros(self.n_nodes)
         if case.pressure:
             F += self.pressure_forces(case.pressure)
@@ -397,7 +397,7 @@ def build_wing_mesh(design, element_size: float, order: int = 2, nz: int | None 
         raise ValueError(f"order must be 1 or 2, got {order!r}")
     if not element_size > 0:
         raise ValueError(f"element_size must be > 0 (in), got {element_size!r}")
-    d = design if not isinstance(design, dict) else _spec.from_dict(design)
+    d = design if not isinstance(design, dict) else design_files.from_dict(design)
     if getattr(d, "kind", None) != "wing":
         raise ValueError("build_wing_mesh needs a wing design (kind 'wing')")
     fam = FAMILIES[order]
@@ -548,7 +548,7 @@ def build_wing_mesh(design, element_size: float, order: int = 2, nz: int | None 
                 conn.append(quad(lambda a, b: node(("m", a, b)), ei * step, ej * step))
         conn = np.asarray(conn, int)
         xc, yc = centroid_xy(conn)
-        t = thickness_at(_coeffs(st.solid_thickness, len(segs), pf), xc, yc)
+        t = thickness_at(segment_thickness(st.solid_thickness, len(segs), pf), xc, yc)
         nrm = normals(conn)
         mat = material_dict(st.solid_material)
         groups.append(ElementGroup("plate", "plate", fam["shell"], conn, [mat], thickness=t[:, None],
@@ -571,8 +571,8 @@ def build_wing_mesh(design, element_size: float, order: int = 2, nz: int | None 
             for ly in skin.layers:
                 th0 = skin.theta0 if ly.theta0 is None else ly.theta0
                 th1 = skin.theta1 if ly.theta1 is None else ly.theta1
-                ang = _angle_field(th0, th1, ly.phi, S)(xc, yc)          # deg from +x
-                th.append(thickness_at(_coeffs(ly.thickness, len(segs), pf), xc, yc))
+                ang = wing_angle_field(th0, th1, ly.phi, S)(xc, yc)          # deg from +x
+                th.append(thickness_at(segment_thickness(ly.thickness, len(segs), pf), xc, yc))
                 an.append(ang)
                 r = np.radians(ang)
                 fr.append(project(np.stack([np.cos(r), np.sin(r), np.zeros_like(r)], axis=1), nrm))

@@ -37,10 +37,10 @@ from pathlib import Path
 
 import numpy as np
 
+from engine.design.presets import load_design
 from engine.fem.calculix_plate import ccx_version
 from engine.fem.calculix_wing import solve_wing
 from engine.fem.compare import compare, ritz_side
-from engine.presets import load_design
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_OUT = REPO / "tests" / "data" / "wing_fe_reference.json"

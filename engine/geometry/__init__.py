@@ -10,12 +10,24 @@ Units: inches and degrees; axes x aft, y outboard (root at y = 0), z up.
   cap offsets, ``skin_panels``
 * :mod:`.vsp`          - ``read_degengeom``, ``wing_from_degengeom``, ``import_vsp``
 """
-from .airfoil import (NACA4, Airfoil, Blended, Box, ScaledAirfoil, Selig, airfoil_from_spec, blend,
-                      cosine_spacing)
+from .airfoil import NACA4, Airfoil, Blended, Box, ScaledAirfoil, Selig, airfoil_from_spec, blend, cosine_spacing
 from .planform import TWIST_AXIS, Planform, Segment, business_jet, henson_swept, henson_uniform
-from .substructure import (Member, Ribs, SkinPanel, Spars, business_jet_substructure, cap_offsets,
-                           henson_tow_steered_substructure, rib_lines, rib_stations, skin_panels,
-                           spar_lines, spar_x, web_extent, web_height)
+from .substructure import (
+                      Member,
+                      Ribs,
+                      SkinPanel,
+                      Spars,
+                      business_jet_substructure,
+                      cap_offsets,
+                      henson_tow_steered_substructure,
+                      rib_lines,
+                      rib_stations,
+                      skin_panels,
+                      spar_lines,
+                      spar_x,
+                      web_extent,
+                      web_height,
+)
 from .vsp import Component, DegenGeomError, Plate, import_vsp, read_degengeom, wing_from_degengeom
 
 __all__ = [

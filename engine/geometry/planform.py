@@ -4,7 +4,7 @@ Axes (DESIGN.md): x aft, y outboard along the semispan with the root at y = 0, z
 inches and degrees.  A :class:`Segment` is a trapezoid between two spanwise stations
 with streamwise (constant-y) root and tip chords; its corners in counter-clockwise
 order seen from +z are (root LE) -> (root TE) -> (tip TE) -> (tip LE), which is the
-corner order of ``engine.ritz.mapping.BilinearMap`` (edge 1 = root chord, edge 2 =
+corner order of ``engine.structures.ritz.mapping.BilinearMap`` (edge 1 = root chord, edge 2 =
 trailing edge, edge 3 = tip chord, edge 4 = leading edge).
 
 Within a segment chord, leading-edge x and twist vary linearly in y, and the section

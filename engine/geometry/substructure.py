@@ -17,7 +17,7 @@ Appendix A eqs. 31-34).
   lower between z_L + t_L and z_L + t_L + t_c, the web between the caps.  Skin thickness
   t_U, t_L defaults to 0 (the geometry alone).
 
-Design-file form (``to_dict`` / ``from_dict``; the same as ``engine.wingspec``'s
+Design-file form (``to_dict`` / ``from_dict``; the same as ``engine.design.wing``'s
 ``structure.spars`` / ``structure.ribs``)::
 
     "spars": {"count": 5,

@@ -24,9 +24,8 @@ import numpy as np
 import pytest
 
 import engine
-import engine.presets
-import engine.spec
-
+import engine.design
+import engine.design.presets
 from app import designs as D
 
 # ------------------------------------------------------------------ helpers
@@ -54,11 +53,11 @@ def test_the_preset_menu_lists_every_wing_preset():
 def test_every_wing_preset_round_trips_through_the_inputs(name):
     """Preset -> inputs -> design is the preset itself (same hash, so the cache and the
     CLI agree with the page)."""
-    preset = engine.presets.load_design(name)
+    preset = engine.design.presets.load_design(name)
     built, values, template = D.check_design(preset)
-    assert engine.spec.design_hash(built) == engine.spec.design_hash(preset)
+    assert engine.design.design_hash(built) == engine.design.design_hash(preset)
     again = D.build_design(*D.values_from_design(built))
-    assert engine.spec.design_hash(again) == engine.spec.design_hash(built)
+    assert engine.design.design_hash(again) == engine.design.design_hash(built)
 
 
 def test_ply_percentages_always_sum_to_100_percent():
@@ -75,7 +74,7 @@ def test_ply_percentages_always_sum_to_100_percent():
             assert t.get(45, 0) == t.get(-45, 0)  # ±45 split equally
             assert 100 * t.get(90, 0) / total == pytest.approx(100 - p0 - p45, abs=1e-3)
         assert all(ly["thickness"]["root"] > 0 for ly in layers)  # 0 % layers left out
-        engine.spec.from_dict(design)
+        engine.design.from_dict(design)
     assert D.ply_percentages(60, 30) == {0.0: 60, 45.0: 15, -45.0: 15, 90.0: 10}
     values.update({"p0": 70, "p45": 40})
     with pytest.raises(D.FormError, match="exceed 100 %"):
@@ -93,8 +92,8 @@ def test_lower_equals_upper_toggle():
     lower = own["structure"]["skins"]["lower"]
     assert (lower["theta0"], lower["theta1"]) == (10, 20)
     assert lower["layers"] == _layers(own)  # the skins share the layers
-    assert engine.spec.design_hash(own) != engine.spec.design_hash(same)
-    engine.spec.from_dict(own)
+    assert engine.design.design_hash(own) != engine.design.design_hash(same)
+    engine.design.from_dict(own)
     # a design with its own lower skin comes back with the toggle off
     back, _ = D.values_from_design(own)
     assert back["lower-same"] == [] and (back["lower-theta0"], back["lower-theta1"]) == (10, 20)
@@ -108,7 +107,7 @@ def test_member_positions_default_to_even_spacing_or_follow_the_list():
     design = D.build_design(values, template)
     st = design["structure"]
     assert "positions" not in st["spars"] and "positions" not in st["ribs"]
-    canon = engine.spec.to_dict(engine.spec.from_dict(design))["structure"]
+    canon = engine.design.to_dict(engine.design.from_dict(design))["structure"]
     assert canon["spars"]["count"] == 4 and canon["ribs"]["count"] == 6
     np.testing.assert_allclose(Spars(4).fractions, [0.2, 0.4, 0.6, 0.8])  # k/(n + 1)
     np.testing.assert_allclose(Ribs(6).fractions, np.linspace(0, 1, 6))  # root to tip
@@ -117,7 +116,7 @@ def test_member_positions_default_to_even_spacing_or_follow_the_list():
     design = D.build_design(values, template)
     assert design["structure"]["spars"]["positions"] == [0.15, 0.4, 0.6, 0.75]
     assert design["structure"]["ribs"]["positions"] == [0, 0.2, 0.4, 0.6, 0.8, 1]
-    engine.spec.from_dict(design)
+    engine.design.from_dict(design)
 
     for text, message in [("0.2, 0.4, 0.6", r"3 value\(s\) for 4"), ("0.2, 0.1, 0.6, 0.8", "increase"),
                           ("0.2, 0.4, 0.6, 1.2", "fraction from 0 to 1"),
@@ -168,7 +167,7 @@ def test_shared_link_round_trip_restores_the_design():
     assert len(token) < 2500  # a design file fits a link comfortably
     assert D.decode_design(token) == design
     restored, back, _ = D.check_design(D.decode_design(token))
-    assert engine.spec.design_hash(restored) == engine.spec.design_hash(design)
+    assert engine.design.design_hash(restored) == engine.design.design_hash(design)
     assert back["sweep"] == 22.5 and back["nspars"] == 7 and back["lower-same"] == []
     assert D.encode_design(design) == token  # deterministic (key-sorted canonical JSON)
 
@@ -227,9 +226,8 @@ def test_uploaded_files_bad_json_spec_errors_and_unsupported_features():
 # ------------------------------------------------------------------ figures
 
 def test_tow_paths_follow_the_path_law_and_stay_on_the_planform():
-    from engine.geometry.planform import Planform
-
     from app import wing_figures as WF
+    from engine.geometry.planform import Planform
 
     pf = Planform.from_dict({"semispan": 192, "root_chord": 72, "tip_chord": 35, "sweep_le_deg": 30})
     curves = WF.tow_path_curves(pf, 0.0, -30.0)
@@ -297,7 +295,7 @@ def test_run_callback_keeps_the_last_good_design_on_an_error(dash_app):
 
 
 def test_flight_inputs_build_the_flight_dict():
-    jet = engine.presets.load_design("business-jet")
+    jet = engine.design.presets.load_design("business-jet")
     values, template = D.values_from_design(jet)
     assert values["aeroelastic"] == ["on"] and values["mach"] == 0.8
     assert (values["atmosphere"], values["density"]) == ("density", 0.002377)
@@ -308,7 +306,7 @@ def test_flight_inputs_build_the_flight_dict():
     values.update({"atmosphere": "altitude", "altitude": 35000, "flight-mode": "alpha", "alpha": 3})
     fl = D.build_design(values, template)["flight"]
     assert fl == {"mach": 0.8, "altitude_ft": 35000, "alpha_deg": 3, "vlm": jet["flight"]["vlm"]}
-    engine.spec.from_dict(D.build_design(values, template))
+    engine.design.from_dict(D.build_design(values, template))
     # off: no flight analysis
     values["aeroelastic"] = []
     assert "aeroelastic" not in D.build_design(values, template)["analyses"]
@@ -321,7 +319,7 @@ def test_flight_inputs_build_the_flight_dict():
     assert "flight" not in design and "aeroelastic" not in design["analyses"]
     design = D.build_design(dict(values, aeroelastic=["on"]), template)
     assert design["flight"]["altitude_ft"] == values["altitude"] and "aeroelastic" in design["analyses"]
-    engine.spec.from_dict(design)
+    engine.design.from_dict(design)
 
 
 def test_elliptic_reference_carries_the_same_lift_and_margin_colours():
@@ -348,7 +346,7 @@ def test_lift_and_margin_figures_show_the_engine_numbers():
     import app.pages.design as page
     from app import wing_figures as WF
 
-    r = engine.run(engine.presets.load_design("business-jet"))
+    r = engine.run(engine.design.presets.load_design("business-jet"))
     fig = WF.lift_figure(r)
     names = [t.name for t in fig.data]
     assert {"c·cl/c_ref, rigid", "c·cl/c_ref, elastic", "cl, rigid", "cl, elastic",
@@ -473,7 +471,7 @@ def test_design_page_sliders_sweep_spars_and_timing(dash_duo, dash_app):
     _wait_idle(dash_duo)
     t_first = time.perf_counter() - t_start
 
-    preset = engine.run(engine.presets.load_design(D.DEFAULT_PRESET))
+    preset = engine.run(engine.design.presets.load_design(D.DEFAULT_PRESET))
     f1 = _f1(dash_duo)
     assert f1 == pytest.approx(preset["modes"]["frequencies_hz"][0], rel=1e-4)
     assert _text(dash_duo, "#design-dof") == str(preset["dof"])
@@ -586,7 +584,7 @@ def test_design_page_presets_links_files(dash_duo, dash_app, tmp_path):
     until(lambda: [o for o in dash_duo.find_elements(".dash-dropdown-option")
                    if o.text == "business-jet"], timeout=10)
     [o for o in dash_duo.find_elements(".dash-dropdown-option") if o.text == "business-jet"][0].click()
-    jet = engine.run(engine.presets.load_design("business-jet"))
+    jet = engine.run(engine.design.presets.load_design("business-jet"))
     until(lambda: _f1(dash_duo) == pytest.approx(jet["modes"]["frequencies_hz"][0], rel=1e-4),
           timeout=40, msg="the business jet's first frequency did not appear")
     assert _value(dash_duo, "#design-semispan-input") == "240"
@@ -601,8 +599,8 @@ def test_design_page_presets_links_files(dash_duo, dash_app, tmp_path):
     download = Path(dash_duo.download_path)
     until(lambda: [p for p in download.glob("*.json")], timeout=20, msg="no file downloaded")
     saved = json.loads(next(download.glob("*.json")).read_text())
-    jet_design = engine.presets.load_design("business-jet")
-    assert engine.spec.design_hash(saved) == engine.spec.design_hash(jet_design)
+    jet_design = engine.design.presets.load_design("business-jet")
+    assert engine.design.design_hash(saved) == engine.design.design_hash(jet_design)
 
     # the shared link restores the design in a fresh page
     url = _value(dash_duo, "#design-share-url")

@@ -1,5 +1,5 @@
 """Sized skins on the Design page: the Optimise page's sized designs (skins with
-Legendre-coefficient layer thicknesses, ``engine.optimize.SizingProblem.sized_design``)
+Legendre-coefficient layer thicknesses, ``engine.sizing.problem.SizingProblem.sized_design``)
 and other skins the root/tip + ply-percentage inputs cannot show are kept verbatim.
 
 Unit tests (no browser) of the form model (:mod:`app.designs`): sized design -> page
@@ -8,7 +8,7 @@ stores, the shared link and a saved file; the other inputs rebuild the design ar
 the kept skins; "Replace with editable skins" gives root/tip thicknesses equal to the
 engine's evaluation of each layer's series at mid-chord of the root and the tip.
 
-Reference for that evaluation: ``engine.wing.legendre_field(c, xi, eta)`` (the same
+Reference for that evaluation: ``engine.structures.wing.legendre_field(c, xi, eta)`` (the same
 function the engine's stiffness assembly uses for skin thickness), at xi = 0 (mid-chord:
 xi = 2 f - 1 at chord fraction f) and eta = -1 (root) / +1 (tip); for the optimiser's
 (2, 2) coefficients also by hand: P0 = 1, P1(0) = 0, P1(+-1) = +-1, so
@@ -28,15 +28,14 @@ import numpy as np
 import pytest
 
 import engine
-import engine.spec
-from engine.wing import legendre_field
-
+import engine.design
 from app import designs as D
+from engine.structures.wing import legendre_field
 
 
 def _size(**kw):
-    from engine.optimize import SizingOptions, optimize
-    from engine.presets import load_design
+    from engine.design.presets import load_design
+    from engine.sizing import SizingOptions, optimize
 
     d = load_design("business-jet")
     d["order"] = 5
@@ -79,7 +78,7 @@ def test_the_sized_design_is_not_representable_by_the_inputs(sized):
     layers = _skins(sized)["upper"]["layers"]
     assert all("coefficients" in ly["thickness"] for ly in layers)
     with pytest.raises(D.DesignFileError, match="Legendre"):
-        D._skin_values(engine.spec.to_dict(engine.spec.from_dict(sized))["structure"]["skins"]["upper"],
+        D._skin_values(engine.design.to_dict(engine.design.from_dict(sized))["structure"]["skins"]["upper"],
                        "structure.skins.upper")
 
 
@@ -90,7 +89,7 @@ def test_sized_design_round_trips_through_the_page_state_exactly(which, request,
     sized = request.getfixturevalue(which)
     built, values, template = D.check_design(sized)
     assert _skins(built) == _skins(sized)                     # verbatim, every coefficient
-    assert engine.spec.design_hash(built) == engine.spec.design_hash(sized)
+    assert engine.design.design_hash(built) == engine.design.design_hash(sized)
     kept = D.sized_skins(template)
     assert kept is not None and "Legendre" in kept["reason"]
     assert set(D.locked_keys(template)) == set(D.SKIN_THICKNESS_KEYS)   # angles stay editable
@@ -111,7 +110,7 @@ def test_sized_design_round_trips_through_the_page_state_exactly(which, request,
     upload = "data:application/json;base64," + base64.b64encode(saved.encode()).decode()
     reloaded, _v, _t = D.check_design(D.read_design_file(upload, "sized.json"))
     assert _skins(reloaded) == _skins(sized)
-    assert engine.spec.design_hash(reloaded) == engine.spec.design_hash(sized)
+    assert engine.design.design_hash(reloaded) == engine.design.design_hash(sized)
 
 
 def test_other_inputs_rebuild_the_design_around_the_kept_skins(sized):
@@ -121,7 +120,7 @@ def test_other_inputs_rebuild_the_design_around_the_kept_skins(sized):
                                 **{"spar-positions": ""}), template)
     assert _skins(d) == _skins(sized)
     assert d["planform"]["semispan"] == 260 and d["structure"]["spars"]["count"] == 6
-    engine.spec.from_dict(d)
+    engine.design.from_dict(d)
     # the thickness inputs are unused (even a bad value)
     d = D.build_design(dict(values, **{"t-root": "oops", "p0": 300}), template)
     assert _skins(d) == _skins(sized)
@@ -131,7 +130,7 @@ def test_other_inputs_rebuild_the_design_around_the_kept_skins(sized):
     assert (up["theta0"], up["theta1"]) == (-10, values["upper-theta1"])
     assert up["layers"] == _skins(sized)["upper"]["layers"]
     assert lo == _skins(sized)["lower"]
-    engine.spec.from_dict(d)
+    engine.design.from_dict(d)
     # a bad angle is reported as for any input
     with pytest.raises(D.FormError, match=r"Upper θ0 \(root\) \(deg\): 95 is outside"):
         D.build_design(dict(values, **{"upper-theta0": 95}), template)
@@ -168,7 +167,7 @@ def test_replace_with_editable_skins_matches_the_engine_evaluation(which, reques
         assert new_values[k] == pytest.approx(skin[k.split("-")[1]], abs=1e-6)
     # the editable design: root / tip totals as evaluated, the skins share the layers
     d = D.build_design(dict(values, **new_values), new_template)
-    engine.spec.from_dict(d)
+    engine.design.from_dict(d)
     layers = _skins(d)["upper"]["layers"]
     assert all(set(ly["thickness"]) == {"root", "tip"} for ly in layers)
     assert sum(ly["thickness"]["root"] for ly in layers) == pytest.approx(new_values["t-root"], abs=5e-6)

@@ -22,7 +22,9 @@ import time
 
 import pytest
 
-from .ui import click_radio as _click_radio, scroll as _scroll, set_input as _set
+from .ui import click_radio as _click_radio
+from .ui import scroll as _scroll
+from .ui import set_input as _set
 
 SCREENSHOT = os.environ.get("STEERWING_OPTIMISE_ELASTIC_SCREENSHOT", "/tmp/steerwing-optimise-elastic.png")
 BJ = ("business-jet", "VAT", 4, None, None, None)
@@ -37,7 +39,7 @@ def _opts(constraints=("strain",), load_factors="2.5, -1", family="VAT", layers=
 
 
 def test_defaults_are_the_engines(dash_app):
-    from engine.optimize import SizingOptions
+    from engine.sizing import SizingOptions
 
     o, ref = _opts(), SizingOptions()
     for key in ("aero_loads", "alpha_cases", "lift_factor", "t_min", "t_max", "theta_bounds",
@@ -114,7 +116,7 @@ def test_one_layer_thickness_limit_counts_the_thinnest_ply(dash_app):
 
 def test_engine_option_errors_are_invalid_options(dash_app):
     import app.pages.optimise as opt
-    from engine.optimize import SizingOptions
+    from engine.sizing import SizingOptions
 
     with pytest.raises(ValueError) as info:     # what SizingOptions says of a bad option
         SizingOptions(theta_bounds=(10.0, 10.0))
@@ -164,9 +166,10 @@ def test_result_panel_shows_aero_cases_and_buckling(dash_app):
 @pytest.mark.browser
 def test_elastic_sizing_shows_the_trim_angles(dash_duo, dash_app):
     import app.designs as D
-    from engine import spec
-    from engine.aeroelastic import StaticAeroelastic, flight_condition
-    from engine.wing_analysis import build_model, planform_of
+    from engine import design as spec
+    from engine.aeroelastic.loop import StaticAeroelastic
+    from engine.design.flight import flight_condition
+    from engine.structures.from_design import build_model, planform_of
 
     dash_duo.start_server(dash_app)
     dash_duo.wait_for_page(url=f"{dash_duo.server_url}/optimise", timeout=20)

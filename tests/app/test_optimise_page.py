@@ -15,7 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from .ui import click_radio as _click_radio, set_input as _set
+from .ui import click_radio as _click_radio
+from .ui import set_input as _set
 
 SCREENSHOT = os.environ.get("STEERWING_OPTIMISE_SCREENSHOT", "/tmp/steerwing-optimise.png")
 

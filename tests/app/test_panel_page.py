@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import engine
-import engine.spec
+import engine.design
 
 # ----------------------------------------------------------------- helpers
 
@@ -42,8 +42,8 @@ def panel(dash_app):
 
 def test_default_form_builds_the_default_design(panel):
     design = panel.build_design(panel.form_values(panel.DEFAULT_DESIGN))
-    assert engine.spec.design_hash(design) == engine.spec.design_hash(panel.DEFAULT_DESIGN)
-    engine.spec.from_dict(design)  # valid
+    assert engine.design.design_hash(design) == engine.design.design_hash(panel.DEFAULT_DESIGN)
+    engine.design.from_dict(design)  # valid
 
 
 def test_page_module_is_imported_once(dash_app):
@@ -90,7 +90,7 @@ def test_ply_table_rows_become_straight_and_steered_plies(panel):
     form.update({"laminate-mode": "plies", "plies": rows[:3]})
     design = panel.build_design(form)
     assert "laminate" not in design and len(design["plies"]) == 3
-    engine.spec.from_dict(design)
+    engine.design.from_dict(design)
 
 
 # ------------------------------------------------------------------ figures
@@ -166,7 +166,7 @@ def test_cached_run_solves_once_per_design_and_engine(dash_app, app_cache_dir, t
         assert again["buckling"]["factors"] == first["buckling"]["factors"]
 
         key = cache.cache_key(SMALL)
-        assert cache.engine_tag() in key and engine.spec.design_hash(SMALL) in key
+        assert cache.engine_tag() in key and engine.design.design_hash(SMALL) in key
 
         other = copy.deepcopy(SMALL)
         other["loads"]["Nx"] = -200
@@ -180,7 +180,7 @@ def test_cached_run_solves_once_per_design_and_engine(dash_app, app_cache_dir, t
 
         bad = copy.deepcopy(SMALL)
         bad["bc"] = "SSXS"
-        with pytest.raises(engine.spec.SpecError):
+        with pytest.raises(engine.design.SpecError):
             cache.cached_run(bad)
     finally:
         cache.configure(app_cache_dir / "results")

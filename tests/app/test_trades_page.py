@@ -16,7 +16,8 @@ from pathlib import Path
 import pytest
 from selenium.webdriver.common.keys import Keys
 
-from .ui import scroll as _scroll, set_input as _set
+from .ui import scroll as _scroll
+from .ui import set_input as _set
 
 SCREENSHOT = os.environ.get("STEERWING_TRADES_SCREENSHOT", "/tmp/steerwing-trades.png")
 
@@ -63,14 +64,14 @@ def test_sweeps_choose_rigid_or_elastic_aero_loads(dash_app):
                             "elastic")
     assert "aero_loads" not in m                                    # a preset keeps its own
     # what the engine makes of it: elastic trimmed cases
-    import engine.trade as T
+    import engine.sizing.trade as T
     [m] = tr.build_matrices(*args, "elastic")
     assert T._options(m, m["cases"][0]).aero_loads == "elastic"
 
 
 def test_every_column_has_a_header_with_its_unit(dash_app):
     import app.pages.trades as tr
-    import engine.trade as T
+    import engine.sizing.trade as T
 
     cols = tr.columns()
     assert [c["id"] for c in cols] == T.COLUMNS
@@ -122,7 +123,7 @@ def _check(dash_duo, container, wanted):
 @pytest.mark.slow
 def test_trades_page_sweep_and_export(dash_duo, dash_app):
     import app.pages.trades as tr
-    import engine.trade as T
+    import engine.sizing.trade as T
 
     dash_duo.start_server(dash_app)
     dash_duo.wait_for_page(url=f"{dash_duo.server_url}/trades", timeout=20)

@@ -106,7 +106,7 @@ def test_without_ccx_the_page_says_so_and_run_is_disabled(dash_app, monkeypatch)
 
 def test_a_failing_run_is_reported_in_the_alert(dash_app, monkeypatch):
     import app.pages.verify as verify
-    from engine.spec import SpecError
+    from engine.design import SpecError
 
     def boom(*_a, **_k):
         raise SpecError("structure.spars.count", -1, "must be >= 0")

@@ -13,14 +13,15 @@ Checks with their references:
 """
 import copy
 
-import numpy as np
 import pytest
 
 import engine
-from engine import spec
-from engine.aeroelastic import StaticAeroelastic, aero_load_case, flight_condition
-from engine.presets import load_design
-from engine.wing_analysis import build_model, planform_of
+from engine import design as spec
+from engine.aeroelastic.loads import aero_load_case
+from engine.aeroelastic.loop import StaticAeroelastic
+from engine.design.flight import flight_condition
+from engine.design.presets import load_design
+from engine.structures.from_design import build_model, planform_of
 
 
 def setup(name="henson-tow-steered-wing-aeroelastic", order=6, **flight):

@@ -1,4 +1,4 @@
-"""Linear aero-structural operators for sizing (`engine.aeroloads`) and the elastic
+"""Linear aero-structural operators for sizing (`engine.aeroelastic.operators`) and the elastic
 load cases of the optimiser.
 
 References:
@@ -18,12 +18,13 @@ import math
 import numpy as np
 import pytest
 
-from engine import spec
-from engine.aeroelastic import StaticAeroelastic, flight_condition
-from engine.aeroloads import AeroCase, AeroOperators
-from engine.optimize import SizingOptions, SizingProblem
-from engine.presets import load_design
-from engine.wing_analysis import build_model, planform_of
+from engine import design as spec
+from engine.aeroelastic.loop import StaticAeroelastic
+from engine.aeroelastic.operators import AeroCase, AeroOperators
+from engine.design.flight import flight_condition
+from engine.design.presets import load_design
+from engine.sizing import SizingOptions, SizingProblem
+from engine.structures.from_design import build_model, planform_of
 
 
 def coupled(name, order=5, **flight):

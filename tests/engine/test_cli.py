@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 import engine
-from engine import cli, spec
+from engine import cli
+from engine import design as spec
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -2,10 +2,18 @@
 import numpy as np
 import pytest
 
-from engine.constraints import (Allowables, buckling_constraints, curvature_constraint, frequency_separation,
-                                gauge_rows, ks, ks_gradient, ply_drop_rows, strain_constraint_gradients,
-                                strain_constraints, tow_curvature)
-from engine import constraints as C
+from engine.sizing import constraints as C
+from engine.sizing.constraints import (
+    buckling_constraints,
+    curvature_constraint,
+    frequency_separation,
+    gauge_rows,
+    ks,
+    ks_gradient,
+    ply_drop_rows,
+    tow_curvature,
+)
+from engine.structures.allowables import Allowables, strain_constraint_gradients, strain_constraints
 
 
 def test_strain_tension_compression_shear_by_hand():

@@ -28,8 +28,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.fem.calculix_plate import (BUCKLE_ACCEPT, PlateMesh, buckling_load_estimate, edge_forces,
-                                       laminate_abd, ply_angle, resolve_inplane, solve_plate, write_plate_inp)
+from engine.fem.calculix_plate import (
+    BUCKLE_ACCEPT,
+    PlateMesh,
+    buckling_load_estimate,
+    edge_forces,
+    laminate_abd,
+    ply_angle,
+    resolve_inplane,
+    solve_plate,
+    write_plate_inp,
+)
 
 HAVE_CCX = shutil.which("ccx") is not None
 needs_ccx = pytest.mark.skipif(not HAVE_CCX, reason="CalculiX (ccx) not on PATH; apt-get install calculix-ccx")
@@ -300,7 +309,7 @@ def test_isotropic_as_composite_buckling_closed_form():
 @needs_ccx
 def test_buckling_factors_independent_of_load_scale_and_unscaled_misses_modes():
     """QI [0/45/-45/90]s SSSS, Nx = -100: the factors do not depend on the load scale,
-    lambda_1 is the Ritz value (engine.plate: 0.2197) within 1.5 %, and with the raw
+    lambda_1 is the Ritz value (engine.structures.plate: 0.2197) within 1.5 %, and with the raw
     design loads (load_scale = 1) CalculiX 2.20 skips every factor below ~1/2."""
     case = laminate_case(QI_ANGLES)
     auto = np.array(solve_plate(case, 8, 8, "buckle", n_values=5))

@@ -32,12 +32,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine import spec
+from engine import design as spec
+from engine.design.presets import load_design
 from engine.fem.compare import ritz_side
 from engine.fem.nastran import expected_counts, read_bdf_counts, write_bdf
 from engine.fem.wing_mesh import build_wing_mesh
-from engine.presets import load_design
-from engine.wing_analysis import build_model, weight_breakdown
+from engine.structures.from_design import build_model
+from engine.structures.weight import weight_breakdown
 
 HAVE_CCX = shutil.which("ccx") is not None
 needs_ccx = pytest.mark.skipif(not HAVE_CCX, reason="CalculiX (ccx) not on PATH; apt-get install calculix-ccx")

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from engine.fiberpath import LinearTowPath
+from engine.structures.fiberpath import LinearTowPath
 
 
 def test_angle_law_and_symmetry():

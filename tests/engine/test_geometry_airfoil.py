@@ -10,8 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.geometry.airfoil import (NACA4, Box, ScaledAirfoil, Selig, airfoil_from_spec, blend,
-                                     cosine_spacing)
+from engine.geometry.airfoil import NACA4, Box, ScaledAirfoil, Selig, airfoil_from_spec, blend, cosine_spacing
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "airfoils"
 

@@ -11,9 +11,25 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.geometry import (NACA4, Member, Planform, Ribs, Segment, Spars, business_jet,
-                             business_jet_substructure, cap_offsets, henson_swept, henson_uniform,
-                             rib_lines, skin_panels, spar_lines, spar_x, web_extent, web_height)
+from engine.geometry import (
+    NACA4,
+    Member,
+    Planform,
+    Ribs,
+    Segment,
+    Spars,
+    business_jet,
+    business_jet_substructure,
+    cap_offsets,
+    henson_swept,
+    henson_uniform,
+    rib_lines,
+    skin_panels,
+    spar_lines,
+    spar_x,
+    web_extent,
+    web_height,
+)
 
 AIRFOILS = Path(__file__).resolve().parents[1] / "data" / "airfoils"
 
@@ -169,7 +185,7 @@ def test_spar_and_rib_defaults_match_table_6_1():
         Spars(2, positions=[0.6, 0.3])
     with pytest.raises(ValueError):
         Spars(2, positions=[0.3])
-    # design-file form (nested cap/web, as engine.wingspec), flat keys accepted too
+    # design-file form (nested cap/web, as engine.design.wing), flat keys accepted too
     d = Spars(2, positions=[0.2, 0.7]).to_dict()
     assert d["cap"] == {"width": 2.0, "thickness": 0.2} and d["web"] == {"thickness": 0.2}
     assert Spars.from_dict(d).positions == (0.2, 0.7)

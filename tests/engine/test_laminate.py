@@ -8,10 +8,10 @@ plies of thickness t/2 (Jones eq. 4.86 with N = 2).
 import numpy as np
 import pytest
 
-from engine.fiberpath import LinearTowPath
-from engine.laminate import Laminate, LayerDef, constant_angle
-from engine.materials import reduced_stiffness
-from engine.spec import Material
+from engine.design import Material
+from engine.structures.fiberpath import LinearTowPath
+from engine.structures.laminate import Laminate, LayerDef, constant_angle
+from engine.structures.materials import reduced_stiffness
 
 MAT = Material(E1=22.15e6, E2=1.38e6, G12=0.86e6, nu12=0.321, G13=0.86e6, G23=0.49e6, density=0.058)
 T = 0.0053

@@ -7,8 +7,15 @@ the engine is checked against the independent transformation-matrix form.
 import numpy as np
 import pytest
 
-from engine.materials import invariants, qbar, qbar_shear, reduced_stiffness, strain_to_material, mass_density
-from engine.spec import Material
+from engine.design import Material
+from engine.structures.materials import (
+    invariants,
+    mass_density,
+    qbar,
+    qbar_shear,
+    reduced_stiffness,
+    strain_to_material,
+)
 
 MAT = Material(E1=22.15e6, E2=1.38e6, G12=0.86e6, nu12=0.321, G13=0.86e6, G23=0.49e6, density=0.058)
 

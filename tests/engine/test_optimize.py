@@ -9,8 +9,8 @@ sign, so kinks are avoided by comparing the dominant entries).
 import numpy as np
 import pytest
 
-from engine.optimize import SizingOptions, SizingProblem, optimize
-from engine.presets import load_design
+from engine.design.presets import load_design
+from engine.sizing import SizingOptions, SizingProblem, optimize
 
 
 def problem(**kw):
@@ -40,7 +40,6 @@ def test_weight_is_linear_and_exact():
     p = problem()
     x = p.initial_x()
     assert p.weight(2 * x) == pytest.approx(2 * p.weight(x))
-    from engine import spec
     import engine
     d = p.sized_design(x)
     d["analyses"] = ["modes"]
@@ -80,7 +79,7 @@ def test_sizing_converges_to_a_kkt_point(family, n_layers, loads):
 def test_an_infeasible_request_is_reported_as_infeasible():
     """Strain allowables far below anything the thickness bounds allow: no result
     pretends to be an optimum."""
-    from engine.constraints import Allowables
+    from engine.structures.allowables import Allowables
     d = load_design("henson-tow-steered-wing")
     d["order"] = 5
     opts = SizingOptions(family="UD", n_layers=1, nt=(2, 2), check_points=(3, 4), maxiter=30, t_max=0.05,

@@ -9,11 +9,11 @@ times their widths against the integral of the skin resultant along the cut).
 import numpy as np
 import pytest
 
-from engine import spec
+from engine import design as spec
+from engine.design.presets import load_design
 from engine.geometry.substructure import Ribs, Spars
-from engine.panels import PanelGeometry, PanelSet, panel_geometries, panel_states, skin_resultants
-from engine.presets import load_design
-from engine.wing_analysis import build_model, load_vector, planform_of
+from engine.structures.from_design import build_model, load_vector, planform_of
+from engine.structures.panels import PanelGeometry, PanelSet, panel_geometries, panel_states, skin_resultants
 
 E, NU, T = 10e6, 0.3, 0.02
 D0 = E * T ** 3 / (12 * (1 - NU ** 2))
@@ -120,8 +120,8 @@ def test_batched_unit_matrices_equal_the_generic_assembly():
     panel (RitzSpace.stiffness / geometric with a unit constitutive entry, reduced by
     the panel's own null space, bending DOF kept): identical to round-off (1e-12),
     for simply supported and clamped edges on skewed quadrilaterals."""
-    from engine.ritz.assembly import RitzSpace
-    from engine.ritz.boundary import EDGE_FIELDS, RowBuilder, edge_rows
+    from engine.structures.ritz.assembly import RitzSpace
+    from engine.structures.ritz.boundary import EDGE_FIELDS, RowBuilder, edge_rows
     quads = [np.array([[-5, -4], [6, -5], [5, 6], [-4, 5]], float), SQ * [1.3, 0.7],
              np.array([[0, 0], [9, 1], [8, 4], [1, 3.5]], float)]
     for bc in ("SSSS", "CCCC", "SCSF"):

@@ -21,8 +21,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from engine import spec
-from engine.plate import Plate
+from engine import design as spec
+from engine.structures.plate import Plate
 
 E, NU, T, A = 10.0e6, 0.3, 0.02, 10.0
 D_ISO = E * T ** 3 / (12 * (1 - NU ** 2))
@@ -241,6 +241,6 @@ def test_steered_section_resultant_converges_away_from_the_kink():
 
 
 def test_mechanism_is_a_clear_error():
-    from engine.plate import analyze
+    from engine.analysis.plate import analyze
     with pytest.raises(spec.SpecError, match="mechanism"):
         analyze(design("FFFF", {"Nx": -1.0}, order=6, analyses=["static"]))

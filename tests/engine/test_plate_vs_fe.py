@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine import spec
-from engine.plate import Plate
-from engine.ritz.assembly import W
+from engine import design as spec
+from engine.structures.plate import Plate
+from engine.structures.ritz.assembly import W
 
 REF = json.loads((Path(__file__).resolve().parents[1] / "data" / "plate_fe_reference.json").read_text())
 CASES = {c["id"]: c for c in REF["cases"]}

@@ -10,13 +10,13 @@ satisfy their constraints.
 import numpy as np
 import pytest
 
-from engine.laminate import Laminate, LayerDef, constant_angle
-from engine.ritz.assembly import PX, PY, U, V, W, RitzSpace
-from engine.ritz.basis import legendre_1d, tensor_basis
-from engine.ritz.boundary import edge_rows, plate_constraints
-from engine.ritz.mapping import BilinearMap
-from engine.ritz.quadrature import gauss_1d, gauss_2d
-from engine.spec import Material
+from engine.design import Material
+from engine.structures.laminate import Laminate, LayerDef, constant_angle
+from engine.structures.ritz.assembly import PX, PY, RitzSpace, U, V, W
+from engine.structures.ritz.basis import legendre_1d
+from engine.structures.ritz.boundary import edge_rows, plate_constraints
+from engine.structures.ritz.mapping import BilinearMap
+from engine.structures.ritz.quadrature import gauss_1d, gauss_2d
 
 QUAD = [[-5.0, -5.0], [6.0, -4.0], [4.0, 5.0], [-5.0, 4.0]]
 MAT = Material(E1=22.15e6, E2=1.38e6, G12=0.86e6, nu12=0.321, G13=0.86e6, G23=0.49e6, density=0.058)
@@ -75,10 +75,21 @@ def test_stiffness_symmetric_psd_and_rigid_modes():
     one, X, Y = P.T
     rigid = []
     for f in (U, V, W):
-        q = np.zeros(sp.ndof); q[f * nb:(f + 1) * nb] = one; rigid.append(q)
-    q = np.zeros(sp.ndof); q[U * nb:(U + 1) * nb] = -Y; q[V * nb:(V + 1) * nb] = X; rigid.append(q)
-    q = np.zeros(sp.ndof); q[W * nb:(W + 1) * nb] = X; q[PX * nb:(PX + 1) * nb] = -one; rigid.append(q)
-    q = np.zeros(sp.ndof); q[W * nb:(W + 1) * nb] = Y; q[PY * nb:(PY + 1) * nb] = -one; rigid.append(q)
+        q = np.zeros(sp.ndof)
+        q[f * nb:(f + 1) * nb] = one
+        rigid.append(q)
+    q = np.zeros(sp.ndof)
+    q[U * nb:(U + 1) * nb] = -Y
+    q[V * nb:(V + 1) * nb] = X
+    rigid.append(q)
+    q = np.zeros(sp.ndof)
+    q[W * nb:(W + 1) * nb] = X
+    q[PX * nb:(PX + 1) * nb] = -one
+    rigid.append(q)
+    q = np.zeros(sp.ndof)
+    q[W * nb:(W + 1) * nb] = Y
+    q[PY * nb:(PY + 1) * nb] = -one
+    rigid.append(q)
     for q in rigid:
         assert np.abs(K @ q).max() < 1e-6 * np.abs(K).max() * np.abs(q).max()
 
@@ -94,14 +105,14 @@ def test_mass_matrix_reproduces_mass():
 def test_patch_test_uniform_strain_on_general_quadrilateral():
     """Uniform tractions N on a general quadrilateral: the Ritz solution must be the
     exact uniform strain eps = A^-1 N everywhere (linear u, v are in the space)."""
-    from engine.ritz import solvers
+    from engine.structures.ritz import solvers
     sp, lam, C, K = _space_and_K(5)
     cons, ip = plate_constraints(sp, "FFFF")
     assert ip == "TTTT"
     Nt = np.array([[-120.0, 35.0], [35.0, 60.0]])
     F = sum(sp.edge_traction_load(k, Nt @ sp.edge_normal(k)) for k in range(4))
     # w is free (FFFF): remove it with w = phi = 0 to keep K definite; symmetric-free here
-    from engine.ritz.boundary import RowBuilder, rigid_inplane_rows
+    from engine.structures.ritz.boundary import RowBuilder, rigid_inplane_rows
     rb = RowBuilder(sp)
     rb.add_inplane(*rigid_inplane_rows(sp))
     for f in (W, PX, PY):

@@ -1,4 +1,4 @@
-"""engine.spec: the design file (validation, canonical form, hash) and laminate presets."""
+"""engine.design: the design file (validation, canonical form, hash) and laminate presets."""
 from __future__ import annotations
 
 import copy
@@ -7,9 +7,9 @@ import math
 
 import pytest
 
-from engine import spec
-from engine.presets import laminates
-from engine.spec import MISSING, PlateDesign, SpecError
+from engine import design as spec
+from engine.design import MISSING, PlateDesign, SpecError
+from engine.design.presets import laminates
 
 
 def base() -> dict:

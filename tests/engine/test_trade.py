@@ -6,7 +6,8 @@ import json
 import subprocess
 import sys
 
-from engine import trade
+from engine.design.matrix import load_matrix
+from engine.sizing import trade
 
 
 def test_csv_neutralises_formulas_and_keeps_numbers():
@@ -38,7 +39,7 @@ def test_small_matrix_through_the_cli(tmp_path):
 
 
 def test_table_6_3_preset_is_the_dissertation_matrix():
-    m = trade.load_matrix("henson-table-6-3")
+    m = load_matrix("henson-table-6-3")
     assert len(m["cases"]) == 18
     assert [c["case"] for c in m["cases"][:3]] == ["1a", "1b", "1c"]
 
@@ -74,7 +75,7 @@ def test_fewer_constraints_are_never_heavier_case_6a_6b():
     """Table 6-3 at the dissertation's order 8: 6a (strain) is a relaxation of 6b
     (strain + flutter), so its optimum cannot be heavier (0.1 %). SLSQP stopped in 6a
     with an incompatible subproblem until it restarted with a fresh Hessian."""
-    m = trade.load_matrix("henson-table-6-3")
+    m = load_matrix("henson-table-6-3")
     cases = {c["case"]: c for c in m["cases"]}
     a, b = trade.run_case(m, cases["6a"]), trade.run_case(m, cases["6b"])
     assert a["converged"] and b["converged"]

@@ -1,4 +1,4 @@
-"""Vortex lattice (engine.vlm) against theory, published VLM results and an independent
+"""Vortex lattice (engine.aero.vlm) against theory, published VLM results and an independent
 lattice.  Each test names its reference and tolerance.
 
 Verification table (ours at the meshes of the tests below; error = ours/reference - 1):
@@ -55,11 +55,10 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from engine.aero import vlm as vlm_mod
+from engine.aero.vlm import VortexLattice, horseshoe_velocity
 from engine.geometry.airfoil import NACA4
 from engine.geometry.planform import Planform, Segment, business_jet
-from engine import vlm as vlm_mod
-from engine.vlm import VortexLattice, horseshoe_velocity
-
 
 # -- helpers -----------------------------------------------------------------------------
 
@@ -486,7 +485,7 @@ def test_against_independent_ring_lattice(case):
     r = VortexLattice(pf, 8, 40, mach=mach).solve(alpha)
     lo = ring_lattice(pf, alpha, 32, 8, mach)
     hi = ring_lattice(pf, alpha, 64, 8, mach)
-    CL, CDi, Cm = (2 * h - l for h, l in zip(hi, lo))
+    CL, CDi, Cm = (2 * h - coarse for h, coarse in zip(hi, lo))
     assert r.CL == pytest.approx(CL, rel=0.01)
     assert r.CDi == pytest.approx(CDi, rel=0.02)
     assert r.Cm == pytest.approx(Cm, rel=0.02, abs=1e-4)

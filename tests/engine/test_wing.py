@@ -13,10 +13,10 @@ aluminium with nu = 0 so that plate and beam theory share the same modulus:
 import numpy as np
 import pytest
 
-from engine.laminate import constant_angle
-from engine.spec import Material
-from engine.wing import (Member, SkinLayer, SolidPlate, WingModel, WingSegment, mode_labels,
-                         mode_participation, thickness_coefficients)
+from engine.design import Material
+from engine.structures.laminate import constant_angle
+from engine.structures.modes import mode_labels, mode_participation
+from engine.structures.wing import Member, SkinLayer, SolidPlate, WingModel, WingSegment, thickness_coefficients
 
 E = 10e6
 AL0 = Material(E, E, E / 2, 0.0, E / 2, E / 2, 0.1)

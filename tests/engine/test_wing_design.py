@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import engine
-from engine import spec
-from engine.presets import design_names, load_design
+from engine import design as spec
+from engine.design.presets import design_names, load_design
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 WING_PRESETS = ["henson-trapezoidal-plate", "henson-core-filled-wing", "henson-tow-steered-wing", "business-jet"]
@@ -174,7 +174,8 @@ def test_cli_verify_small_plate_against_calculix(tmp_path):
 def test_margins_are_allowable_over_strain_and_lambda_minus_one():
     """Margins block: strain margin = allowable / |e| - 1 (min over e11, e22, g12) from the
     layer strains at the grid points; buckling margin = lambda - 1 of each panel."""
-    from engine.wing_analysis import _grid, build_model, load_vector, planform_of
+    from engine.analysis.wing import _grid
+    from engine.structures.from_design import build_model, load_vector, planform_of
     d = load_design("henson-tow-steered-wing")
     d.update(order=6, allowables={"e1t": 0.004, "e1c": 0.003, "e2t": 0.005, "e2c": 0.006, "g12": 0.007})
     r = engine.run(d)

@@ -27,12 +27,15 @@ import json
 import math
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from .spec import SpecError
+from ..design import SpecError
+from ..design.presets import load_design
+from ..threads import limited
+from .driver import optimize
+from .options import SizingOptions
 
-PRESET_DIR = Path(__file__).resolve().parent / "presets" / "trades"
 CONSTRAINT_SWITCHES = ("strain", "flutter", "ply_percent", "buckling", "curvature", "ply_drop", "lift")
 COLUMNS = ["case", "laminate", "n_layers", "variables", "constraints", "aero_loads", "weight_upper_lb",
            "weight_lower_lb", "weight_total_lb", "max_strain", "max_flutter", "max_buckling", "max_lift",
@@ -42,22 +45,7 @@ UNITS = {"weight_upper_lb": "lb", "weight_lower_lb": "lb", "weight_total_lb": "l
          "alpha_deg": "deg"}
 
 
-def trade_names() -> list[str]:
-    return sorted(p.stem for p in PRESET_DIR.glob("*.json"))
-
-
-def load_matrix(name_or_path) -> dict:
-    p = Path(name_or_path)
-    if not p.suffix and (PRESET_DIR / f"{name_or_path}.json").is_file():
-        p = PRESET_DIR / f"{name_or_path}.json"
-    if not p.is_file():
-        raise SpecError("matrix", str(name_or_path), f"a matrix file or one of the presets {', '.join(trade_names())}")
-    from .spec import read_json
-    return read_json(p)
-
-
 def _options(matrix: dict, case: dict):
-    from .optimize import SizingOptions
     cons = case.get("constraints", ["strain"])
     bad = [c for c in cons if c not in CONSTRAINT_SWITCHES]
     if bad:
@@ -85,7 +73,6 @@ def _options(matrix: dict, case: dict):
 def _design(matrix: dict) -> dict:
     d = matrix.get("design", "business-jet")
     if isinstance(d, str):
-        from .presets import load_design
         d = load_design(d)
     d = json.loads(json.dumps(d))
     if "order" in matrix:
@@ -102,8 +89,6 @@ def _design(matrix: dict) -> dict:
 
 def run_case(matrix: dict, case: dict) -> dict:
     """One row of the trade table (runs in a worker process)."""
-    from .optimize import optimize
-    from .threads import limited
     t0 = time.perf_counter()
     try:
         opts = _options(matrix, case)
@@ -143,7 +128,6 @@ def run_matrix(matrix: dict, processes: int | None = None, progress=None) -> lis
     with ProcessPoolExecutor(max_workers=n) as ex:
         futs = {ex.submit(run_case, matrix, c): i for i, c in enumerate(cases)}
         done = 0
-        from concurrent.futures import as_completed
         for f in as_completed(futs):
             i = futs[f]
             rows[i] = f.result()

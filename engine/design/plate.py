@@ -1,50 +1,37 @@
-"""The design file: validated dataclasses <-> JSON.
+"""The plate design file (``"kind": "plate"``): a quadrilateral laminated panel,
+validated into dataclasses and written back in canonical form.
 
-One format serves the app's save/load, the CLI, the tests and the cache key.
 Units: inch, lbf, psi, weight density lb/in^3, angles in degrees.
 """
 from __future__ import annotations
 
-import difflib
-import hashlib
-import json
 import math
-import numbers
-import reprlib
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 from typing import Optional
 
-__all__ = [
-    "SpecError", "Material", "Ply", "PointLoad", "PlateLoads", "PlateDesign", "MISSING",
-    "from_dict", "to_dict", "canonical_json", "design_hash", "read_json", "load", "save",
-    "kinds", "signed_area",
-]
-
-_repr = reprlib.Repr()
-_repr.maxstring, _repr.maxother, _repr.maxlist, _repr.maxdict, _repr.maxlevel = 80, 80, 6, 8, 3
-
-
-class SpecError(ValueError):
-    """A design file is invalid.  ``path`` names the field (e.g. ``plies[1].T0``)."""
-
-    def __init__(self, path: str, value, allowed: str):
-        self.path, self.value, self.allowed = path, value, allowed
-        super().__init__(f"{path}: got {_repr.repr(value)}; {allowed}")
-
-
-@dataclass(frozen=True)
-class Material:
-    """Orthotropic lamina.  Moduli in psi, density is *weight* density in lb/in^3."""
-    E1: float
-    E2: float
-    G12: float
-    nu12: float
-    G13: float
-    G23: float
-    density: float
-    name: str = ""
+from .fields import (
+    MISSING,
+    Material,
+    SpecError,
+    _f,
+    _fmt,
+    _integer,
+    _item,
+    _key,
+    _letters,
+    _list,
+    _material,
+    _material_to_dict,
+    _number,
+    _obj,
+    _pair,
+    _present,
+    _pt,
+    _string,
+    _suggest,
+)
+from .presets import laminates
 
 
 @dataclass(frozen=True)
@@ -104,18 +91,6 @@ class PlateDesign:
     kind: str = "plate"
 
 
-# ---------------------------------------------------------------------------
-# Reading and validating design dicts
-# ---------------------------------------------------------------------------
-
-class _Missing:
-    def __repr__(self) -> str:
-        return "<missing>"
-
-
-MISSING = _Missing()
-"""The ``value`` of a SpecError for a required key that is absent."""
-
 ANALYSES = ("buckling", "modes", "static")
 BC_LETTERS = "SCF"
 INPLANE_LETTERS = "TX"
@@ -128,142 +103,11 @@ _REL_TOL = 1e-9      # degenerate-area / coincident-corner tolerance, relative t
 _SIN_TOL = 1e-6      # |sin(angle)| below this at a corner: the three corners are collinear
 _INSIDE_TOL = 1e-6   # a point may lie this far (relative to panel size) outside an edge
 
-_MATERIAL_KEYS = {"E1": "psi", "E2": "psi", "G12": "psi", "nu12": "", "G13": "psi",
-                  "G23": "psi", "density": "lb/in^3"}
 _PLY_KEYS = ("thickness", "angle", "phi", "T0", "T1", "d", "material")
 _LOADS_KEYS = {"Nx": "lbf/in", "Ny": "lbf/in", "Nxy": "lbf/in", "pressure": "psi"}
 _PLATE_REQUIRED = ("name", "corners", "material")
 _PLATE_OPTIONAL = ("kind", "plies", "laminate", "bc", "loads", "analyses", "order",
                    "n_modes", "n_buckling", "probes", "inplane", "quad_order")
-
-
-def _key(path: str, key: str) -> str:
-    return f"{path}.{key}" if path else key
-
-
-def _item(path: str, i: int) -> str:
-    return f"{path}[{i}]"
-
-
-def _obj(v, path: str, required=(), optional=()) -> Mapping:
-    """Check that ``v`` is an object with only known keys and all required ones."""
-    known = tuple(required) + tuple(optional)
-    if not isinstance(v, Mapping):
-        raise SpecError(path or "design", v, f"a JSON object with keys {', '.join(known)}")
-    for k in v:
-        if k not in known:
-            hint = _suggest(k, known)
-            raise SpecError(_key(path, str(k)), v[k],
-                            f"unknown key {str(k)!r}{hint}; allowed keys: {', '.join(known)}")
-    for k in required:
-        if k not in v:
-            raise SpecError(_key(path, k), MISSING, "required key")
-    return v
-
-
-def _suggest(key, known) -> str:
-    k = str(key)
-    for cand in known:
-        if cand.lower() == k.lower():
-            return f" (did you mean {cand!r}?)"
-    close = difflib.get_close_matches(k, known, n=1, cutoff=0.5)
-    return f" (did you mean {close[0]!r}?)" if close else ""
-
-
-def _unit(unit: str) -> str:
-    return f" ({unit})" if unit else ""
-
-
-def _number(v, path: str, unit: str = "", positive: bool = False) -> float:
-    """A finite JSON number (bool is not a number) as a float; -0.0 becomes 0.0."""
-    want = ("a finite number > 0" if positive else "a finite number") + _unit(unit)
-    if isinstance(v, bool) or not isinstance(v, numbers.Real):
-        raise SpecError(path, v, want)
-    try:
-        x = float(v)
-    except OverflowError:
-        x = math.inf
-    if not math.isfinite(x):
-        raise SpecError(path, v, want)
-    if positive and not x > 0:
-        raise SpecError(path, v, want)
-    return x + 0.0
-
-
-def _integer(v, path: str, lo: int, hi: int) -> int:
-    """An integer in [lo, hi]; an integral float (10.0) is accepted as 10."""
-    want = f"an integer from {lo} to {hi}"
-    if isinstance(v, bool) or not isinstance(v, numbers.Real):
-        raise SpecError(path, v, want)
-    if isinstance(v, numbers.Integral):
-        n = int(v)
-    else:
-        x = float(v)
-        if not (math.isfinite(x) and x.is_integer()):
-            raise SpecError(path, v, want)
-        n = int(x)
-    if not lo <= n <= hi:
-        raise SpecError(path, v, want)
-    return n
-
-
-def _string(v, path: str, want: str = "a non-empty string") -> str:
-    if not isinstance(v, str) or not v.strip():
-        raise SpecError(path, v, want)
-    return v
-
-
-def _letters(v, path: str, letters: str, meaning: str) -> str:
-    """Exactly four letters (one per edge) from ``letters``; case-insensitive, stored upper."""
-    choice = ", ".join(letters[:-1]) + " or " + letters[-1]
-    want = (f"4 letters, one per edge in corner order (edge 1 = corners[0] -> corners[1], ...), "
-            f"each {choice} ({meaning})")
-    if not isinstance(v, str):
-        raise SpecError(path, v, want)
-    if len(v) != 4:
-        raise SpecError(path, v, f"{want}; got {len(v)} letter{'s' if len(v) != 1 else ''}")
-    bad = [c for c in v if c.upper() not in letters]
-    if bad:
-        raise SpecError(path, v, f"{want}; {bad[0]!r} is not one of them")
-    return v.upper()
-
-
-def _list(v, path: str, want: str) -> list:
-    if not isinstance(v, (list, tuple)):
-        raise SpecError(path, v, want)
-    return list(v)
-
-
-def _pair(v, path: str, unit: str = "in") -> tuple[float, float]:
-    want = f"a pair [x, y] of finite numbers{_unit(unit)}"
-    if not isinstance(v, (list, tuple)) or len(v) != 2:
-        raise SpecError(path, v, want)
-    return (_number(v[0], _item(path, 0), unit), _number(v[1], _item(path, 1), unit))
-
-
-def _present(d: Mapping, key: str) -> bool:
-    return d.get(key) is not None
-
-
-# -- materials ---------------------------------------------------------------
-
-def _material(v, path: str) -> Material:
-    d = _obj(v, path, required=tuple(_MATERIAL_KEYS), optional=("name",))
-    vals = {k: _number(d[k], _key(path, k), unit, positive=(k != "nu12"))
-            for k, unit in _MATERIAL_KEYS.items()}
-    name = d.get("name", "")
-    if not isinstance(name, str):
-        raise SpecError(_key(path, "name"), name, "a string")
-    E1, E2, nu12 = vals["E1"], vals["E2"], vals["nu12"]
-    limit = math.sqrt(E1 / E2)
-    if not abs(nu12) < limit:
-        nu21 = nu12 * E2 / E1
-        raise SpecError(
-            _key(path, "nu12"), d["nu12"],
-            f"|nu12| < sqrt(E1/E2) = {limit:.6g} for a positive-definite orthotropic plane-stress "
-            f"compliance (nu12*nu21 < 1); with E1 = {E1:g} psi, E2 = {E2:g} psi this gives "
-            f"nu21 = nu12*E2/E1 = {nu21:.6g}, nu12*nu21 = {nu12 * nu21:.6g}")
-    return Material(name=name, **vals)
 
 
 # -- plies -------------------------------------------------------------------
@@ -316,8 +160,6 @@ def _plies(d: Mapping, material: Material) -> tuple[Ply, ...]:
 
 
 def _laminate(v) -> list[dict]:
-    from engine.presets import laminates
-
     d = _obj(v, "laminate", required=("preset",), optional=("ply_thickness",))
     name = d["preset"]
     known = laminates.names()
@@ -401,9 +243,6 @@ def _corners(v, path: str = "corners") -> tuple[tuple[float, float], ...]:
     return pts
 
 
-def _fmt(x) -> str:
-    return json.dumps(x)
-
 
 def _inside(pt, corners, path: str, value) -> tuple[float, float]:
     """Reject a point outside the convex, counter-clockwise panel (small tolerance)."""
@@ -485,21 +324,6 @@ def _plate_from_dict(d: Mapping) -> PlateDesign:
 
 
 # -- writing -----------------------------------------------------------------
-
-def _f(x):
-    """A float field for JSON: float (never int), -0.0 as 0.0, None kept."""
-    return None if x is None else float(x) + 0.0
-
-
-def _pt(p) -> list:
-    return [_f(p[0]), _f(p[1])]
-
-
-def _material_to_dict(m: Material) -> dict:
-    return {"E1": _f(m.E1), "E2": _f(m.E2), "G12": _f(m.G12), "nu12": _f(m.nu12),
-            "G13": _f(m.G13), "G23": _f(m.G23), "density": _f(m.density), "name": m.name}
-
-
 def _ply_to_dict(p: Ply) -> dict:
     return {"thickness": _f(p.thickness), "angle": _f(p.angle), "phi": _f(p.phi),
             "T0": _f(p.T0), "T1": _f(p.T1), "d": _f(p.d),
@@ -527,89 +351,3 @@ def _plate_to_dict(p: PlateDesign) -> dict:
         "quad_order": None if p.quad_order is None else int(p.quad_order),
     }
 
-
-# kind -> (reader, dataclass, writer).  Add "wing" here.
-_KINDS: dict[str, tuple[Callable[[Mapping], object], type, Callable[[object], dict]]] = {
-    "plate": (_plate_from_dict, PlateDesign, _plate_to_dict),
-}
-
-
-def kinds() -> list[str]:
-    """The design kinds this module reads."""
-    return list(_KINDS)
-
-
-def from_dict(d: dict) -> PlateDesign:
-    """Validate a design dict (parsed JSON) and build its dataclass.
-
-    Dispatches on ``d["kind"]`` (default "plate").  A design dataclass is accepted too
-    and re-validated.  Raises SpecError naming the field path, the value and what is allowed.
-    """
-    if not isinstance(d, Mapping):
-        for reader, cls, writer in _KINDS.values():
-            if isinstance(d, cls):
-                return reader(writer(d))
-        raise SpecError("design", d, f"a JSON object (a design file) with 'kind' one of {', '.join(_KINDS)}")
-    kind = d.get("kind", "plate")
-    if not isinstance(kind, str) or kind not in _KINDS:
-        raise SpecError("kind", kind, f"one of {', '.join(map(repr, _KINDS))}")
-    return _KINDS[kind][0](d)
-
-
-def to_dict(design) -> dict:
-    """The JSON-ready dict of a design dataclass: every field, floats as floats, lists not tuples."""
-    for _reader, cls, writer in _KINDS.values():
-        if isinstance(design, cls):
-            return writer(design)
-    raise TypeError(f"to_dict: not a design dataclass: {type(design).__name__}")
-
-
-def canonical_json(design_or_dict) -> str:
-    """Compact, key-sorted JSON of the validated design (the cache key's text)."""
-    return json.dumps(to_dict(from_dict(design_or_dict)), sort_keys=True, separators=(",", ":"),
-                      allow_nan=False)
-
-
-def design_hash(design_or_dict) -> str:
-    """sha256 hex digest of canonical_json: equal designs hash equal however they are written."""
-    return hashlib.sha256(canonical_json(design_or_dict).encode("utf-8")).hexdigest()
-
-
-def read_json(path) -> dict:
-    """Parse a JSON file; invalid JSON -> SpecError with path ``FILE:LINE:COL``.
-
-    OSError (file not found, unreadable) propagates unchanged.
-    """
-    path = Path(path)
-    raw = path.read_bytes()
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        raise SpecError(str(path), raw[max(e.start - 10, 0):e.end + 10],
-                        f"a UTF-8 text file (undecodable byte at offset {e.start})") from None
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as e:
-        lines = text.splitlines()
-        snippet = lines[e.lineno - 1].strip()[:80] if 0 < e.lineno <= len(lines) else ""
-        raise SpecError(f"{path}:{e.lineno}:{e.colno}", snippet,
-                        f"valid JSON ({e.msg} at line {e.lineno}, column {e.colno})") from None
-
-
-def load(path) -> PlateDesign:
-    """Read and validate a design file (JSON)."""
-    return from_dict(read_json(path))
-
-
-def save(design, path, indent: int = 2) -> None:
-    """Write a design (dataclass or dict, validated) as a JSON design file."""
-    text = json.dumps(to_dict(from_dict(design)), indent=indent, allow_nan=False)
-    Path(path).write_text(text + "\n", encoding="utf-8")
-
-
-def _register_wing() -> None:
-    from . import wingspec
-    _KINDS["wing"] = (wingspec.wing_from_dict, wingspec.WingDesign, wingspec.wing_to_dict)
-
-
-_register_wing()

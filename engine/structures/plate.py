@@ -13,17 +13,16 @@ Units: in, lbf, psi; stacks bottom to top, z up, the reference plane at mid-thic
 """
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 
 import numpy as np
 
-from . import spec as S
+from ..design import plate as S
 from .fiberpath import LinearTowPath
 from .laminate import Laminate, LayerDef, constant_angle
-from .ritz.assembly import DX, DY, PX, PY, STRAIN_NAMES, VAL, W, RitzSpace
-from .ritz.boundary import plate_constraints
 from .ritz import solvers
+from .ritz.assembly import PX, PY, STRAIN_NAMES, RitzSpace, W
+from .ritz.boundary import plate_constraints
 
 GRID_N = 21  # points per side of the result grid (mode shapes, deflection maps)
 
@@ -212,61 +211,3 @@ class Plate:
         w = self.w_on(q, qf)
         i = int(np.argmax(np.abs(w)))
         return {"value": float(w[i]), "x": float(qf.x[i]), "y": float(qf.y[i])}
-
-
-def _normalised(w: np.ndarray) -> np.ndarray:
-    """Scale a mode so that max |w| = 1 and the largest excursion is positive."""
-    i = np.argmax(np.abs(w))
-    return w / w[i] if w[i] != 0 else w
-
-
-def analyze(design: S.PlateDesign) -> dict:
-    """Run the requested analyses and return JSON-ready results (see README)."""
-    t0 = time.perf_counter()
-    plate = Plate(design)
-    t_asm = time.perf_counter() - t0
-    qf, X, Y = plate.grid()
-    res: dict = {"kind": "plate", "name": design.name, "dof": plate.dof, "dof_free": plate.dof_free,
-                 "order": design.order, "quad_order": plate.space.quad_order,
-                 "inplane": plate.inplane, "units": {"length": "in", "force": "lbf",
-                                                     "frequency": "Hz", "strain": "in/in"},
-                 "grid": {"x": X.tolist(), "y": Y.tolist()}}
-    timings = {"assembly": t_asm}
-    try:
-        if "buckling" in design.analyses:
-            t = time.perf_counter()
-            b = plate.buckling()
-            timings["buckling"] = time.perf_counter() - t
-            shapes = [_normalised(plate.w_on(b.q[:, j], qf)).reshape(X.shape).tolist()
-                      for j in range(b.q.shape[1])]
-            Nq = b.N
-            res["buckling"] = {
-                "factors": b.factors.tolist(), "negative_factors": b.negative_factors.tolist(),
-                "applied": {"Nx": design.loads.Nx, "Ny": design.loads.Ny, "Nxy": design.loads.Nxy},
-                "prebuckling": {k: {"min": float(Nq[:, i].min()), "max": float(Nq[:, i].max())}
-                                for i, k in enumerate(("Nx", "Ny", "Nxy"))},
-                "shapes": shapes}
-        if "modes" in design.analyses:
-            t = time.perf_counter()
-            m = plate.modes()
-            timings["modes"] = time.perf_counter() - t
-            res["modes"] = {"frequencies_hz": m.frequencies_hz.tolist(),
-                            "eigenvalues": m.eigenvalues.tolist(),
-                            "shapes": [_normalised(plate.w_on(m.q[:, j], qf)).reshape(X.shape).tolist()
-                                       for j in range(m.q.shape[1])]}
-        if "static" in design.analyses:
-            t = time.perf_counter()
-            q = plate.static()
-            timings["static"] = time.perf_counter() - t
-            probes = design.probes
-            res["static"] = {
-                "max_deflection": plate.max_deflection(q),
-                "w_grid": plate.w_on(q, qf).reshape(X.shape).tolist(),
-                "probes": plate.probe(q, [p[0] for p in probes], [p[1] for p in probes]) if probes else []}
-    except solvers.MechanismError as exc:
-        raise S.SpecError("bc", design.bc, str(exc) + "; support at least one edge (S or C) "
-                          "so that w has no rigid-body motion") from exc
-    timings["total"] = time.perf_counter() - t0
-    res["timings_s"] = timings
-    res["weight_lb"] = plate.laminate.weight_per_area() * plate.space.map.area()
-    return res

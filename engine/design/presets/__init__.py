@@ -1,19 +1,21 @@
 """The dissertation's cases, loadable by name.
 
-* Laminates (``engine.presets.laminates``): named ply stacks (QI, AP, UD, VAT1..3)
+* Laminates (``engine.design.presets.laminates``): named ply stacks (QI, AP, UD, VAT1..3)
   used by design files as ``"laminate": {"preset": "QI"}``.
-* Designs: complete design files ``engine/presets/<name>.json`` (validation wings,
+* Designs: complete design files ``engine/design/presets/<name>.json`` (validation wings,
   VAT panels, ...).  ``design_names()`` lists them, ``load_design(name)`` returns the
-  raw dict (pass it to ``engine.spec.from_dict`` or ``engine.run``).
+  raw dict (pass it to ``engine.design.from_dict`` or ``engine.run``).
+* Trade matrices: ``trades/<name>.json`` (read by `engine.design.matrix`).
 
-This package does not import engine.spec at import time (spec imports it).
+This package reads only its own files; the design readers import it.
 """
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
-from .laminates import DESCRIPTIONS, LAMINATES, PLY_THICKNESS, laminate, names as laminate_names
+from .laminates import DESCRIPTIONS, LAMINATES, PLY_THICKNESS, laminate
+from .laminates import names as laminate_names
 
 __all__ = [
     "LAMINATES", "DESCRIPTIONS", "PLY_THICKNESS", "laminate", "laminate_names",

@@ -35,14 +35,14 @@ from typing import Callable, Sequence
 import numpy as np
 from numpy.polynomial import legendre as L
 
+from ..design import Material
 from .laminate import SHEAR_CORRECTION
 from .materials import mass_density, qbar, qbar_shear, strain_to_material
 from .ritz import solvers
-from .ritz.assembly import DX, DY, FIELDS, PX, PY, STRAIN_NAMES, U, V, VAL, W, QuadratureField, RitzSpace
+from .ritz.assembly import DX, DY, FIELDS, PX, PY, VAL, QuadratureField, RitzSpace, U, V, W
 from .ritz.basis import tensor_basis
 from .ritz.boundary import Constraints, edge_rows
 from .ritz.quadrature import gauss_1d
-from .spec import Material
 
 Surface = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
@@ -201,7 +201,7 @@ class WingModel:
         qf = qf or sp.quad
         zu, zl = surfaces if surfaces is not None else self._surfaces[s]
         C = np.zeros((qf.npts, 8, 8))
-        I = np.zeros((3, qf.npts))
+        inertia = np.zeros((3, qf.npts))
         for ly in self.layers:
             t = legendre_field(ly.thickness[s], qf.xi, qf.eta)
             z = zu if ly.surface == "upper" else zl
@@ -210,8 +210,8 @@ class WingModel:
             _put(C, Q, Q * z[:, None, None], Q * (z * z)[:, None, None],
                  SHEAR_CORRECTION * qbar_shear(ly.material, th) * t[:, None, None])
             rho = mass_density(ly.material) * t
-            I += np.array([rho, rho * z, rho * z * z])
-        return C, I
+            inertia += np.array([rho, rho * z, rho * z * z])
+        return C, inertia
 
     def core_constitutive(self, s: int, qf: QuadratureField | None = None, surfaces=None):
         sp = self.spaces[s]
@@ -249,10 +249,10 @@ class WingModel:
         zc = np.stack([zu - 0.5 * m.cap_thickness, zl + 0.5 * m.cap_thickness])
         C = np.zeros((qf.npts, 8, 8))
         rho = mass_density(mat)
-        I = np.zeros((3, qf.npts))
+        inertia = np.zeros((3, qf.npts))
         for z in zc:  # upper and lower caps
             _put(C, bar * a, bar * (a * z)[:, None, None], bar * (a * z * z)[:, None, None])
-            I += rho * a * np.array([np.ones_like(z), z, z * z])
+            inertia += rho * a * np.array([np.ones_like(z), z, z * z])
         z1 = zl + m.cap_thickness
         z2 = np.maximum(zu - m.cap_thickness, z1)  # no web where the caps fill the depth
         h1, h2, h3 = z2 - z1, (z2 ** 2 - z1 ** 2) / 2, (z2 ** 3 - z1 ** 3) / 3
@@ -260,8 +260,8 @@ class WingModel:
         if tw > 0:
             _put(C, bar * (tw * h1)[:, None, None], bar * (tw * h2)[:, None, None],
                  bar * (tw * h3)[:, None, None], mat.G13 * tw * h1[:, None, None] * _shear_dir(direction))
-            I += rho * tw * np.array([h1, h2, h3])
-        return C, I
+            inertia += rho * tw * np.array([h1, h2, h3])
+        return C, inertia
 
     # ---------------------------------------------------------------- assembly
     def _assemble(self) -> WingMatrices:
@@ -281,10 +281,10 @@ class WingModel:
                 if m.segment == s:
                     qf, d = self.member_points(m)
                     contribs.append((m.kind + "s",) + self.member_constitutive(m, qf, d) + (qf,))
-            for name, C, I, qf in contribs:
+            for name, C, inertia, qf in contribs:
                 k = sp.stiffness(C, qf)
                 K[blk, blk] += k
-                M[blk, blk] += sp.mass(I, qf)
+                M[blk, blk] += sp.mass(inertia, qf)
                 parts[name] = parts.get(name, 0.0) + float(np.trace(k))
         return WingMatrices(K, M, parts)
 
@@ -468,57 +468,3 @@ class WingModel:
                                   for s in range(len(self.spaces))])
             out[n] = float(q[idx] @ M[np.ix_(idx, idx)] @ q[idx]) / tot if tot else 0.0
         return out
-
-
-STRAIN_KEYS = STRAIN_NAMES
-
-
-# ----------------------------------------------------------------------------- mode shapes
-ORDINALS = ("1st", "2nd", "3rd")
-
-
-def ordinal(n: int) -> str:
-    return ORDINALS[n - 1] if n <= 3 else f"{n}th"
-
-
-def mode_participation(model: WingModel, q: np.ndarray, n_xi: int = 11, n_eta: int = 21) -> dict:
-    """Bending, twist and chordwise shares of a mode's w, and its in-plane kinetic share.
-
-    At each spanwise station the chordwise profile of w is fitted by a + b (x - x_mid):
-    `bending` is the share of sum a^2, `torsion` of sum (b c / 2)^2 (twist times the
-    half chord), `chordwise` of the fit residual; `inplane` is the kinetic-energy
-    fraction in u and v.
-    """
-    sums = np.zeros(3)
-    s_xi = np.linspace(-1, 1, n_xi)
-    for s, sp in enumerate(model.spaces):
-        XI, ETA = np.meshgrid(s_xi, np.linspace(-1, 1, n_eta), indexing="xy")
-        qf = sp.points(XI.ravel(), ETA.ravel())
-        w = sp.field(q[5 * s * model.nb:5 * (s + 1) * model.nb], W, qf).reshape(XI.shape)
-        x = qf.x.reshape(XI.shape)
-        xm = x.mean(axis=1, keepdims=True)
-        dx = x - xm
-        b = (w * dx).sum(1) / np.maximum((dx * dx).sum(1), 1e-300)
-        a = w.mean(1)
-        c = x.max(1) - x.min(1)
-        resid = w - a[:, None] - b[:, None] * dx
-        sums += [np.sum(a ** 2), np.sum((b * c / 2) ** 2), np.sum(resid ** 2) / n_xi]
-    tot = sums.sum()
-    share = sums / tot if tot > 0 else np.zeros(3)
-    ke = model.kinetic_fractions(q)
-    return {"bending": float(share[0]), "torsion": float(share[1]), "chordwise": float(share[2]),
-            "inplane": float(ke["u"] + ke["v"])}
-
-
-def mode_labels(participations: Sequence[dict]) -> list[str]:
-    """'1st bending', '1st torsion', '2nd bending', ..., 'in-plane' by dominant share."""
-    counts: dict[str, int] = {}
-    labels = []
-    for p in participations:
-        if p["inplane"] > 0.5:
-            fam = "in-plane"
-        else:
-            fam = max(("bending", "torsion", "chordwise"), key=lambda k: p[k])
-        counts[fam] = counts.get(fam, 0) + 1
-        labels.append(f"{ordinal(counts[fam])} {fam}")
-    return labels

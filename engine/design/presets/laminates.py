@@ -3,7 +3,7 @@
 Each entry is a list of ply dicts in design-file form, listed bottom to top, each
 ``PLY_THICKNESS`` (0.0053 in) thick.  Straight plies carry ``angle`` (deg, from the
 panel's +x axis); steered plies carry ``phi``, ``T0``, ``T1`` (deg), the linear tow
-path phi<T0|T1> (see engine.fiberpath).
+path phi<T0|T1> (see engine.structures.fiberpath).
 
 =====  ==========================  ======================================
 name   stack                       notes
@@ -73,7 +73,7 @@ def names() -> list[str]:
 def laminate(name: str, ply_thickness: float | None = None) -> list[dict]:
     """A fresh copy of preset ``name``'s plies (bottom to top), optionally re-thicknessed (in).
 
-    Raises KeyError for an unknown name (engine.spec turns it into a SpecError).
+    Raises KeyError for an unknown name (engine.design.plate turns it into a SpecError).
     """
     plies = copy.deepcopy(LAMINATES[name])
     if ply_thickness is not None:

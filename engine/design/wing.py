@@ -12,8 +12,25 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Mapping, Optional
 
-from .spec import (MISSING, Material, SpecError, _f, _integer, _item, _key, _list, _material,
-                   _material_to_dict, _number, _obj, _pair, _string, _suggest)
+from ..geometry.planform import Planform
+from .fields import (
+    MISSING,
+    Material,
+    SpecError,
+    _f,
+    _integer,
+    _item,
+    _key,
+    _list,
+    _material,
+    _material_to_dict,
+    _number,
+    _obj,
+    _pair,
+    _string,
+    _suggest,
+)
+from .flight import flight_condition
 
 WING_ANALYSES = ("static", "modes", "aero", "aeroelastic")
 SUPPORTS = ("clamped", "pinned")
@@ -261,7 +278,6 @@ def _load_case(v, path: str, i: int) -> LoadCase:
 
 def _planform(v) -> dict:
     """Validate through the geometry package and return its canonical dict."""
-    from .geometry.planform import Planform
     try:
         return Planform.from_dict(v).to_dict()
     except SpecError:
@@ -296,7 +312,6 @@ def wing_from_dict(d: Mapping) -> WingDesign:
                    enumerate(_list(d.get("probes", []), "probes", "a list of [x, y] points (in)")))
     flight = d.get("flight")
     if flight is not None:
-        from .aeroelastic import flight_condition
         flight_condition(flight)  # validates; the dict is kept as written
     if any(a in an for a in ("aero", "aeroelastic")) and flight is None:
         raise SpecError("flight", MISSING, "a flight condition is required for 'aero' and 'aeroelastic' "

@@ -98,6 +98,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
+
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 

@@ -17,8 +17,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from ..design import Material
 from .materials import mass_density, qbar, qbar_shear, strain_to_material
-from .spec import Material
 
 SHEAR_CORRECTION = 5.0 / 6.0
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import null_space
 
-from .assembly import FIELDS, PX, PY, U, V, W, RitzSpace
+from .assembly import FIELDS, PX, PY, RitzSpace, U, V, W
 from .basis import tensor_basis
 
 EDGE_FIELDS = {"S": (W,), "C": (W, PX, PY), "F": ()}

@@ -3,7 +3,7 @@ vortex-lattice loads, trimmed or at a fixed angle of attack, and their exact des
 sensitivities.
 
 The lattice is linear in its right-hand side, and the right-hand side is linear in
-(sin alpha, cos alpha) and in the wing's slopes (`engine.aeroelastic`): with
+(sin alpha, cos alpha) and in the wing's slopes (`engine.aeroelastic.loads`): with
 g = Gamma/V = AIC^-1 (N a + S q), a = (sin alpha, cos alpha), N = (-n_z, -n_x) the
 onset terms, S the streamwise slope w,x of the Ritz basis at the collocation points
 (extra normalwash -w,x enters the right-hand side with a minus sign) and the panel
@@ -21,7 +21,7 @@ Elastic equilibrium K q = F(q, a) gives q = Z a with Z = (K - A)^-1 B (two solve
 one LU of the non-symmetric K - A), and L(a) = Ls sin(alpha) + Lc cos(alpha) with
 (Ls, Lc) = l_a + l_q Z.  Trim at a required lift L* is then exact in closed form,
 alpha = asin(L*/R) - phi, R = hypot(Ls, Lc), phi = atan2(Lc, Ls) — the fixed point of
-the iterative loop of `engine.aeroelastic.StaticAeroelastic`, without iterating.
+the iterative loop of `engine.aeroelastic.loop.StaticAeroelastic`, without iterating.
 Rigid loads are the same with A = 0 (q does not feed back).
 
 Sensitivities with respect to a design variable x_j that changes only K (skin
@@ -37,7 +37,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
-from .aeroelastic import Flight, lattice_for
+from ..design.flight import Flight
+from .loads import lattice_for
 
 
 @dataclass(frozen=True)

@@ -30,9 +30,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..geometry.substructure import skin_panels
 from .laminate import SHEAR_CORRECTION
 from .materials import qbar, qbar_shear
-from .ritz.assembly import DX, DY, PX, PY, VAL, W, RitzSpace
+from .ritz.assembly import DX, DY, VAL, RitzSpace
 from .ritz.boundary import EDGE_FIELDS, RowBuilder, edge_rows
 from .ritz.quadrature import gauss_2d
 from .wing import legendre_field
@@ -153,7 +154,7 @@ class PanelUnits:
     Reduced bending DOF q = [w | phi_x | phi_y] (edge conditions by the null space).
     With the strain operators on them at the quadrature points, kx = phi_x,x,
     ky = phi_y,y, kxy = phi_x,y + phi_y,x, g_yz = w,y + phi_y, g_xz = w,x + phi_x
-    (`engine.ritz.assembly.STRAIN_TERMS`), the unit matrix of component (r, c) of
+    (`engine.structures.ritz.assembly.STRAIN_TERMS`), the unit matrix of component (r, c) of
     D11 D12 D22 D16 D26 D66 S44 S45 S55 is K_rc = int E_r^T E_c + E_c^T E_r dA (once for
     r = c), and G_Nx = int w,x^T w,x dA, G_Ny = int w,y^T w,y dA,
     G_Nxy = int w,x^T w,y + w,y^T w,x dA on the w block.  All panels share the basis
@@ -265,7 +266,6 @@ def cached_panel_set(panels: list[PanelGeometry], order: int = 6, bc: str = "SSS
 
 def panel_geometries(planform, spars, ribs) -> list[PanelGeometry]:
     """Upper and lower skin panels between the front and rear spars."""
-    from .geometry.substructure import skin_panels
     out = []
     for surface in ("upper", "lower"):
         for sp in skin_panels(planform, spars, ribs):

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .spec import Material
+from ..design import Material
 
 G_IN_PER_S2 = 386.088  # standard gravity, in/s^2: mass density = weight density / g
 

@@ -1,0 +1,75 @@
+"""Form inputs of the app's pages: numbers, whole numbers and lists typed by a user,
+checked against their ranges, with `FormError` naming the input and its unit.  No
+physics here: the engine validates what it is given again."""
+from __future__ import annotations
+
+import math
+
+ALPHA_MAX = 20.0                      # |alpha| of the fixed-angle cases, deg
+
+
+class FormError(ValueError):
+    """An input is empty or out of range."""
+
+
+def parse_list(text, what: str, unit: str, ok, bound: str) -> tuple[float, ...]:
+    """Comma- or semicolon-separated numbers; each must pass ``ok``; empty -> ``()``."""
+    if text is None or not str(text).strip():
+        return ()
+    out = []
+    for part in str(text).replace(";", ",").split(","):
+        part = part.strip()
+        if not part:
+            continue
+        try:
+            v = float(part)
+        except ValueError:
+            raise FormError(f"{what} {part!r} is not a number{unit}") from None
+        if not math.isfinite(v) or not ok(v):
+            raise FormError(f"{bound}, got {part!r}")
+        out.append(v)
+    return tuple(out)
+
+
+def parse_load_factors(text) -> tuple[float, ...]:
+    """``"2.5, -1"`` -> ``(2.5, -1.0)``; empty -> ``()``; :class:`FormError` otherwise."""
+    return parse_list(text, "load factor", "", lambda n: n != 0 and abs(n) <= 20,
+                       "load factors must be non-zero and within ±20 g")
+
+
+def parse_angles(text) -> tuple[float, ...]:
+    """``"2, 4"`` -> ``(2.0, 4.0)`` (deg); empty -> ``()``; :class:`FormError` otherwise."""
+    return parse_list(text, "angle of attack", " (degrees)", lambda a: abs(a) <= ALPHA_MAX,
+                       f"angles of attack must be within ±{ALPHA_MAX:g}°")
+
+
+def number(v, what, unit="", lo=None, hi=None, lo_open=False, optional=False):
+    """A float within [lo, hi] (``(lo, hi]`` with ``lo_open``); None when empty and
+    ``optional``; :class:`FormError` otherwise."""
+    if v is None or (isinstance(v, str) and not v.strip()):
+        if optional:
+            return None
+        raise FormError(f"{what} is empty")
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        raise FormError(f"{what} is not a number, got {v!r}") from None
+    u = unit if unit in ("", "°") else f" {unit}"
+    if not math.isfinite(x):
+        raise FormError(f"{what} must be a finite number")
+    if lo is not None and (x <= lo if lo_open else x < lo):
+        raise FormError(f"{what} must be {'>' if lo_open else '≥'} {lo:g}{u}, got {x:g}{u}")
+    if hi is not None and x > hi:
+        raise FormError(f"{what} must be ≤ {hi:g}{u}, got {x:g}{u}")
+    return x
+
+
+def whole(v, lo, hi, what) -> int:
+    """A whole number in [lo, hi] (``10.0`` is 10); :class:`FormError` otherwise."""
+    try:
+        n = float(v)
+    except (TypeError, ValueError):
+        raise FormError(f"{what} is empty or not a number") from None
+    if not math.isfinite(n) or not n.is_integer() or not lo <= n <= hi:
+        raise FormError(f"{what} must be a whole number from {lo} to {hi}, got {v!r}")
+    return int(n)

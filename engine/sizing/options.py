@@ -1,0 +1,112 @@
+"""Options and results of the skin sizing: the laminate family, layers and links, the
+constraint switches and their limits, the aerodynamic load cases, the optimiser
+settings (`SizingOptions`), and what a sizing returns (`SizingResult`).  Units: in,
+lb, degrees."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..structures.allowables import Allowables
+
+FAMILIES = ("UD", "UDrot", "VAT")
+
+PHIS = (0.0, 45.0, -45.0, 90.0)
+
+
+class Cancelled(Exception):
+    """Raised by a progress callback to stop an optimisation."""
+
+
+T_MIN_DEFAULT = {4: 0.005, 1: 0.020}   # minimum gauge per layer (in) when SizingOptions.t_min is None
+
+
+class TrimError(ValueError):
+    """The elastic wing cannot carry the required lift at any angle of attack."""
+
+
+@dataclass
+class SizingOptions:
+    family: str = "VAT"
+    n_layers: int = 4
+    ply_percent: tuple = (60.0, 30.0, 10.0)     # 0 / +-45 / 90, for n_layers = 1
+    link_pm45: bool = True
+    link_skins: bool = True
+    nt: tuple = (3, 3)
+    strain: bool = True
+    flutter: bool = False
+    ply_percent_bounds: tuple | None = None     # (P_L, P_U) e.g. (0.1, 0.6)
+    buckling: bool = False
+    curvature: bool = True
+    ply_drop: float | None = None               # r_u (in/in) or None
+    allowables: Allowables = field(default_factory=Allowables)
+    flutter_ratio: float = 8.0
+    flutter_on: str = "eigenvalues"
+    t_min: float | None = None                  # per layer; default 0.005 (4 layers) / 0.020 (1)
+    theta_bounds: tuple = (-60.0, 60.0)
+    t_max: float = 2.0
+    load_factors: tuple = ()                    # vortex-lattice loads trimmed to n W / 2 at these n
+    alpha_cases: tuple = ()                     # vortex-lattice loads at these fixed angles (deg)
+    aero_loads: str = "rigid"                   # "rigid" (fixed loads) or "elastic" (coupled, exact)
+    lift_factor: float | None = None            # lift requirement of the alpha cases: L >= n W / 2
+    use_design_loads: bool = True
+    n_modes: int = 8
+    check_points: tuple = (5, 8)                # chordwise x spanwise strain points in the box
+    panel_order: int = 7                        # Ritz order of the skin-panel buckling models (k within 0.1 %)
+    maxiter: int = 100
+    ftol: float = 1e-6
+    restarts: int = 2                           # SLSQP restarts after a failed subproblem / line search
+    aggregate: str = "none"                     # "none": every point constraint; "ks": one KS value per type
+    aggregate_types: tuple = ("strain", "buckling")
+    ks_rho: float = 50.0                        # KS draw-down: KS - max g <= ln(n) / rho
+
+    def __post_init__(self):
+        if self.family not in FAMILIES:
+            raise ValueError(f"family must be one of {FAMILIES}, got {self.family!r}")
+        if self.n_layers not in (1, 4):
+            raise ValueError(f"n_layers must be 1 or 4, got {self.n_layers!r}")
+        if self.n_layers == 1 and abs(sum(self.ply_percent) - 100.0) > 1e-6:
+            raise ValueError(f"ply percentages must sum to 100, got {self.ply_percent}")
+        if self.aero_loads not in ("rigid", "elastic"):
+            raise ValueError(f"aero_loads must be 'rigid' or 'elastic', got {self.aero_loads!r}")
+        if self.lift_factor is not None and not self.alpha_cases:
+            raise ValueError("lift_factor is the lift requirement of fixed-alpha cases: give alpha_cases "
+                             "(trimmed cases carry n W / 2 by construction)")
+        lo, hi = self.theta_bounds
+        if not lo < hi:
+            raise ValueError(f"theta_bounds must be (low, high) with low < high, got {self.theta_bounds}")
+        if self.t_min is not None and not self.t_min > 0:
+            raise ValueError(f"t_min must be > 0 in, got {self.t_min}")
+        if self.aggregate not in ("none", "ks"):
+            raise ValueError(f"aggregate must be 'none' or 'ks', got {self.aggregate!r}")
+        if not self.ks_rho > 0:
+            raise ValueError(f"ks_rho must be > 0, got {self.ks_rho}")
+        if not (isinstance(self.restarts, int) and self.restarts >= 0):
+            raise ValueError(f"restarts must be a whole number >= 0, got {self.restarts!r}")
+        if self.ply_drop is not None and not self.ply_drop > 0:
+            raise ValueError(f"ply_drop must be > 0 in/in (or None), got {self.ply_drop}")
+
+
+@dataclass
+class SizingResult:
+    x: np.ndarray
+    variables: dict
+    weight: float
+    weight_breakdown: dict
+    constraints: dict
+    active: list
+    converged: bool
+    feasible: bool
+    message: str
+    iterations: int
+    history: list
+    seconds: float
+    design: dict
+
+    def to_dict(self) -> dict:
+        return {"variables": self.variables, "weight": self.weight, "weight_breakdown": self.weight_breakdown,
+                "constraints": self.constraints, "active": self.active, "converged": self.converged,
+                "feasible": self.feasible, "message": self.message, "iterations": self.iterations,
+                "history": self.history, "seconds": self.seconds, "design": self.design,
+                "units": {"weight": "lb", "angles": "deg", "thickness": "in"}}
