@@ -57,9 +57,9 @@ class AeroCase:
 class AeroOperators:
     """B, A, l_a, l_q of the module docstring in the reduced coordinates of `model`."""
 
-    def __init__(self, model, planform, flight: Flight):
+    def __init__(self, model, planform, flight: Flight, lattice=None):
         self.flight = flight
-        self.lattice = lat = lattice_for(planform, flight)
+        self.lattice = lat = lattice if lattice is not None else lattice_for(planform, flight)
         C = model.constraints
         T = C.T                                                        # full = T reduced
         S = model.slope_operator(lat.x_collocation, lat.y_collocation) @ T     # (npan, nfree)
@@ -75,6 +75,13 @@ class AeroOperators:
         self.nfree = C.nfree
 
     # -------------------------------------------------------------------------- solves
+    def flight_case(self) -> AeroCase:
+        """The flight condition's own case: trimmed to its load factor or at its alpha."""
+        fl = self.flight
+        if fl.trimmed:
+            return AeroCase("flight", load_factor=fl.load_factor)
+        return AeroCase("flight", alpha_deg=fl.alpha_deg)
+
     def coupled(self, K: np.ndarray, elastic: bool = True):
         """LU of K - A (elastic) or K (rigid) and Z with q = Z a."""
         Kc = K - self.A if elastic else K

@@ -12,7 +12,8 @@ import time
 import numpy as np
 
 from ..aeroelastic.loads import aero_solve, aero_summary
-from ..aeroelastic.loop import StaticAeroelastic, coupled_results
+from ..aeroelastic.loop import StaticAeroelastic
+from ..aeroelastic.static import static_results
 from ..design.flight import flight_condition
 from ..design.wing import WingDesign
 from ..geometry.substructure import Ribs, Spars
@@ -162,11 +163,11 @@ def analyze(design: WingDesign) -> dict:
         timings["lattice"] = time.perf_counter() - t
         t = time.perf_counter()
         if "aeroelastic" in design.analyses:
-            c = sa.iterate()
-            res.update(coupled_results(c, sa))
-            res["aeroelastic"]["w_grid"] = _on_grid(model, c.q, grid)
+            blocks, q = static_results(sa)
+            res.update(blocks)
+            res["aeroelastic"]["w_grid"] = _on_grid(model, q, grid)
             timings["aeroelastic"] = time.perf_counter() - t
-            margin_Q.append(c.q[:, None])
+            margin_Q.append(q[:, None])
             margin_names.append("elastic aero loads")
         else:
             ar = aero_solve(sa.lattice, sa.flight)

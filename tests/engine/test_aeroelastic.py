@@ -88,3 +88,20 @@ def test_flight_errors_are_clear():
     d["analyses"] = ["aero"]
     with pytest.raises(spec.SpecError, match="flight"):
         engine.run(d)
+
+
+def test_analysis_solution_is_the_exact_coupled_solve_checked_by_the_loop():
+    """engine.run's aeroelastic block comes from the exact coupled operators (one
+    implementation with the sizing); reference: the independent column-by-column
+    assembly of the loop's own fixed point (`StaticAeroelastic.solve_direct`) at a fixed
+    alpha, to 1e-8; the loop's converged tip deflection agrees to 10x its tolerance."""
+    d, w, sa = setup(vlm={"n_chord": 4, "n_span": 16})
+    d2 = dict(d, analyses=["aeroelastic"])
+    r = engine.run(d2)
+    a = r["aeroelastic"]
+    ref = sa.tip(sa.solve_direct())["w_mid"]
+    assert a["tip_deflection"] == pytest.approx(ref, rel=1e-8)
+    assert a["solution"].startswith("exact coupled operators")
+    check = a["loop_check"]
+    assert check["converged"] and check["difference"] < 10 * sa.flight.tol
+    assert check["tip_deflection"] == pytest.approx(ref, rel=10 * sa.flight.tol)
