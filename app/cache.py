@@ -130,10 +130,12 @@ def cached_run(design: dict) -> dict:
 
 @functools.lru_cache(maxsize=1)
 def figure_tag() -> str:
-    """The engine tag plus a digest of the app's figure modules."""
+    """The engine tag plus a digest of the app's figure modules (``figures.py`` and the
+    ``wing_figures`` package)."""
     here = Path(__file__).resolve().parent
     digest = hashlib.sha256()
-    for name in ("figures.py", "wing_figures.py"):
+    names = ["figures.py"] + sorted(f"wing_figures/{p.name}" for p in (here / "wing_figures").glob("*.py"))
+    for name in names:
         digest.update(name.encode() + b"\0" + (here / name).read_bytes())
     return f"{engine_tag()}+{digest.hexdigest()[:12]}"
 

@@ -20,7 +20,7 @@ non-converged or infeasible result says so, with the optimiser's message), and s
 the weights, active constraints, fibre angles and run time, the trim angle (deg) and
 half-wing lift (lbf) of every aerodynamic case (with the lift requirement, if any),
 and the minimum panel-buckling factor when buckling is on; "Apply to Design page"
-links to ``/design?d=<sized design>`` (:func:`app.designs.encode_design`), and
+links to ``/design?d=<sized design>`` (:func:`app.designs.files.encode_design`), and
 "Download history (CSV)" saves the iteration history.
 
 Stable ids: ``opt-preset``, ``opt-family``, ``opt-layers``, ``opt-constraints``,
@@ -50,10 +50,10 @@ import plotly.graph_objects as go
 from dash import Input, Output, State, callback, dash_table, dcc, html, no_update
 
 import engine.design.presets
-from app import designs as D
 from app.components import card as _card
 from app.components import empty_figure as _empty_figure
 from app.components import field as _field
+from app.designs import files, presets
 from app.forms import FormError, number, parse_angles, parse_load_factors, whole
 from engine.design import SpecError
 from engine.sizing import T_MIN_DEFAULT, SizingOptions
@@ -83,7 +83,7 @@ WEIGHT_COLOR = "#1d5f8a"
 
 
 def wing_presets() -> list[str]:
-    return D.wing_presets()
+    return presets.wing_presets()
 
 
 def check_inputs(preset, family, layers, p0, p45, p90, constraints, load_factors, design_loads,
@@ -516,8 +516,8 @@ def jsonable(obj):
 
 def apply_href(design: dict) -> str | None:
     """``/design?d=<token>`` of a sized design, or None when the link would be too long."""
-    token = D.encode_design(design)
-    if len(token) > D.MAX_TOKEN_CHARS:
+    token = files.encode_design(design)
+    if len(token) > files.MAX_TOKEN_CHARS:
         return None
     return f"/design?d={token}"
 

@@ -38,11 +38,11 @@ from dash.dash_table.Format import Format, Scheme
 
 import engine.design.matrix as M
 import engine.sizing.trade as T
-from app import designs as D
 from app import forms
 from app.components import card as _card
 from app.components import empty_figure as _empty_figure
 from app.components import field as _field
+from app.designs.presets import wing_presets
 from app.forms import FormError, whole
 from engine.design import SpecError
 
@@ -125,7 +125,7 @@ def build_matrices(preset, order, design, families, layers, spars, constraints, 
         m = M.load_matrix(preset)
         m["order"] = order_i
         return [m]
-    if design not in D.wing_presets():
+    if design not in wing_presets():
         raise FormError("choose a wing preset for the sweep")
     fams = [f for f in FAMILIES if f in (families or [])]
     lays = sorted({int(v) for v in (layers or [])})
@@ -182,7 +182,7 @@ def _num(id_, value, lo, hi, step=1):
 
 
 def _form() -> html.Div:
-    presets = D.wing_presets()
+    presets = wing_presets()
     return html.Div(className="form", children=[
         _card("Matrix",
               _field("Trade matrix", "", dcc.Dropdown(

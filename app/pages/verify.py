@@ -25,7 +25,7 @@ from dash import Input, Output, State, callback, dcc, html, no_update
 
 from app.components import card as _card
 from app.components import field as _field
-from app.designs import wing_presets
+from app.designs.presets import wing_presets
 from engine.design import SpecError
 
 log = logging.getLogger(__name__)

@@ -1,32 +1,20 @@
-"""Vortex-lattice aerodynamics of a half wing (symmetric flight).
+"""Vortex-lattice aerodynamics of a half wing (symmetric flight): the lattice object
+(:class:`VortexLattice`) - panel geometry, boundary condition, LU-factorised solve,
+trim - and the post-processing of circulations into a :class:`VLMResult`.
 
 Model (linear potential flow; DESIGN.md axes: x aft, y outboard with the root at
 y = 0, z up; inches, lbf, psi, degrees at the interface):
 
 * **Lattice.**  ``n_span`` spanwise strips x ``n_chord`` chordwise panels on the
-  planform of :class:`engine.geometry.planform.Planform`.  Strip edges always include the
-  segment breaks (cranks); the strips are shared out among the segments in proportion to
-  the segment's share of the spacing variable, then spaced within each segment:
-  ``"cosine"`` uniform in theta with y = s (1 - cos theta)/2 (clusters at root and tip),
-  ``"sine"`` y = s sin theta (clusters at the tip only), ``"uniform"``.  Chordwise
-  ``"uniform"`` or ``"cosine"`` (clusters at LE and TE).  Every segment gets at least one
-  strip, so ``lattice.n_span`` may exceed the requested number for very many segments.
-  Panel p = j * n_chord + k (strip j from the root, row k from the leading edge).
-* **Horseshoe vortices.**  Bound segment on the panel's quarter-chord line (from its
-  inboard to its outboard edge); the trailing legs are *semi-infinite straight lines
-  along +x* from the bound segment's ends, i.e. parallel to the body x axis (the
-  freestream at alpha = 0) and, for the default planar lattice, in the wing plane z = 0
-  (the classical linear wake; following the freestream at angle alpha would change
-  results by O(alpha^2)).  Biot-Savart of the finite bound segment and the exact
-  semi-infinite formula for the legs, with a core cutoff ``core`` (in; default
-  1e-9 x semispan) added to the squared distance from each line.  Collocation points at
-  the panel three-quarter chord, at the strip's *control station*: the strip's midpoint in
-  the spacing variable (:func:`control_stations`; for cosine spacing the semicircle rule,
-  half-way in theta between the trailing legs, which makes CL and CDi converge with a
-  dozen strips - and reproduces AVL's cosine-spaced results; for uniform spacing the
-  mid-span).
-* **Symmetry.**  The image of every horseshoe in the plane y = 0 (the other half wing,
-  same circulation) is included in the influence matrix.
+  planform of :class:`engine.geometry.planform.Planform`; strip edges, control stations
+  and chordwise edges as in :mod:`engine.aero.lattice` (segment breaks always strip
+  edges; cosine / sine / uniform spanwise, uniform / cosine chordwise spacing).  Panel
+  p = j * n_chord + k (strip j from the root, row k from the leading edge).  Bound
+  vortex on the panel's quarter-chord line (inboard to outboard edge), collocation
+  point at the panel three-quarter chord at the strip's control station.
+* **Horseshoe vortices and symmetry.**  Semi-infinite straight trailing legs along +x;
+  Biot-Savart with a core cutoff ``core`` (in; default 1e-9 x semispan); the mirror
+  image in y = 0 of every horseshoe in the influence matrix - :mod:`engine.aero.influence`.
 * **Surface.**  ``surface="planar"`` (default): vortices and collocation points in
   z = 0, camber and twist enter only through the boundary condition - the
   small-disturbance lifting-surface model of Falkner / Bertin & Cummings, consistent
@@ -97,313 +85,19 @@ a back-substitution, so alpha sweeps and aeroelastic iterations cost O(n^2) each
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
 
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
-__all__ = ["VortexLattice", "VLMResult", "horseshoe_velocity", "span_edges", "chord_edges",
-           "control_stations", "CL_LINEAR_MAX", "ALPHA_LINEAR_MAX_DEG"]
+from .influence import influence_matrix
+from .lattice import chord_edges, control_stations, span_edges
+from .vlm_result import VLMResult
 
-FOUR_PI = 4.0 * math.pi
+__all__ = ["VortexLattice", "CL_LINEAR_MAX", "ALPHA_LINEAR_MAX_DEG"]
 
 #: Linear-range limits: results beyond them carry a warning (the VLM has no stall).
 CL_LINEAR_MAX = 1.2
 ALPHA_LINEAR_MAX_DEG = 12.0
-
-SPAN_SPACINGS = ("cosine", "sine", "uniform")
-CHORD_SPACINGS = ("uniform", "cosine")
-
-
-# -- spacing ---------------------------------------------------------------------------
-
-def _fwd(t, spacing):
-    """Spacing variable of normalised station t = y/s in [0, 1]."""
-    t = np.clip(t, 0.0, 1.0)
-    if spacing == "cosine":
-        return np.arccos(1.0 - 2.0 * t) / math.pi
-    if spacing == "sine":
-        return np.arcsin(t) / (0.5 * math.pi)
-    return t
-
-
-def _inv(u, spacing):
-    if spacing == "cosine":
-        return 0.5 * (1.0 - np.cos(math.pi * u))
-    if spacing == "sine":
-        return np.sin(0.5 * math.pi * u)
-    return u
-
-
-def span_edges(breaks, n_span: int, spacing: str = "cosine") -> np.ndarray:
-    """Strip edges (in) from 0 to the semispan that include every segment break.
-
-    ``n_span`` strips are shared out among the segments by the largest-remainder rule in
-    proportion to each segment's interval of the spacing variable (at least one each),
-    then spaced uniformly in that variable inside the segment, so that for one segment
-    the edges are exactly the cosine/sine/uniform distribution."""
-    if spacing not in SPAN_SPACINGS:
-        raise ValueError(f"spacing_span must be one of {SPAN_SPACINGS}, got {spacing!r}")
-    b = np.asarray(breaks, float)
-    s = b[-1]
-    u = _fwd(b / s, spacing)
-    du = np.diff(u)
-    nseg = len(du)
-    n_span = max(int(n_span), nseg)
-    share = du / du.sum() * n_span
-    n = np.maximum(np.floor(share).astype(int), 1)
-    while n.sum() < n_span:
-        n[np.argmax(share - n)] += 1
-    while n.sum() > n_span:
-        cand = np.where(n > 1, n - share, -np.inf)
-        n[np.argmax(cand)] -= 1
-    out = [np.array([b[0]])]
-    for i in range(nseg):
-        ui = np.linspace(u[i], u[i + 1], n[i] + 1)[1:]
-        yi = _inv(ui, spacing) * s
-        yi[-1] = b[i + 1]
-        out.append(yi)
-    y = np.concatenate(out)
-    y[0] = 0.0
-    return y
-
-
-def control_stations(y_edges, semispan: float, spacing: str = "cosine") -> np.ndarray:
-    """Spanwise stations of the collocation points, one per strip: the midpoint of the
-    strip in the spacing variable (theta for "cosine"/"sine", y for "uniform").
-
-    For cosine spacing this is the semicircle rule (control points half-way in theta
-    between the trailing legs; cf. Hough 1973, Lan's quasi-vortex-lattice method), which
-    makes CL and the Trefftz drag converge with very few strips; for uniform spacing it
-    is the strip mid-span."""
-    u = _fwd(np.asarray(y_edges, float) / semispan, spacing)
-    return _inv(0.5 * (u[:-1] + u[1:]), spacing) * semispan
-
-
-def chord_edges(n_chord: int, spacing: str = "uniform") -> np.ndarray:
-    """Chord fractions of the panel edges, 0 .. 1 (``n_chord + 1`` values)."""
-    if spacing not in CHORD_SPACINGS:
-        raise ValueError(f"spacing_chord must be one of {CHORD_SPACINGS}, got {spacing!r}")
-    t = np.linspace(0.0, 1.0, int(n_chord) + 1)
-    return t if spacing == "uniform" else 0.5 * (1.0 - np.cos(math.pi * t))
-
-
-# -- Biot-Savart -----------------------------------------------------------------------
-
-def _bound_planar(px, py, ax, ay, bx, by, c2):
-    """z velocity x 4 pi of unit finite segments (a -> b) at points p, all in z = 0."""
-    r1x, r1y = px - ax, py - ay
-    r2x, r2y = px - bx, py - by
-    r1 = np.sqrt(r1x * r1x + r1y * r1y)
-    r1 += 1e-300
-    r2 = np.sqrt(r2x * r2x + r2y * r2y)
-    r2 += 1e-300
-    r0x, r0y = bx - ax, by - ay
-    cz = r1x * r2y
-    cz -= r1y * r2x
-    dot = (r1x / r1 - r2x / r2) * r0x
-    dot += (r1y / r1 - r2y / r2) * r0y
-    den = cz * cz
-    den += (r0x * r0x + r0y * r0y) * c2
-    return cz * dot / den
-
-
-def _leg_planar(px, py, qx, qy, c2):
-    """z velocity x 4 pi of unit semi-infinite lines from q along +x, all in z = 0:
-    (x^ x r)_z (1 + x^.r/|r|) / |x^ x r|^2 with r = p - q."""
-    rx, ry = px - qx, py - qy
-    r = np.sqrt(rx * rx + ry * ry)
-    r += 1e-300
-    return ry * (1.0 + rx / r) / (ry * ry + c2)
-
-
-def _segments_3d(P, S, E, c2):
-    """Velocity x 4 pi at P (n, 3) of horseshoes S[j] -> E[j] (m, 3) with legs along +x:
-    the three components (n, m) each."""
-    px, py, pz = P[:, 0:1], P[:, 1:2], P[:, 2:3]
-    r1x, r1y, r1z = px - S[None, :, 0], py - S[None, :, 1], pz - S[None, :, 2]
-    r2x, r2y, r2z = px - E[None, :, 0], py - E[None, :, 1], pz - E[None, :, 2]
-    r1 = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z) + 1e-300
-    r2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z) + 1e-300
-    r0x, r0y, r0z = (E - S)[None, :, 0], (E - S)[None, :, 1], (E - S)[None, :, 2]
-    cx = r1y * r2z - r1z * r2y
-    cy = r1z * r2x - r1x * r2z
-    cz = r1x * r2y - r1y * r2x
-    dot = r0x * (r1x / r1 - r2x / r2) + r0y * (r1y / r1 - r2y / r2) + r0z * (r1z / r1 - r2z / r2)
-    f = dot / (cx * cx + cy * cy + cz * cz + (r0x * r0x + r0y * r0y + r0z * r0z) * c2)
-    vx, vy, vz = cx * f, cy * f, cz * f
-    # semi-infinite leg from Q along +x at r = P - Q: (x^ x r) = (0, -rz, ry)
-    for rx, ry, rz, rr, sgn in ((r2x, r2y, r2z, r2, 1.0), (r1x, r1y, r1z, r1, -1.0)):
-        g = sgn * (1.0 + rx / rr) / (ry * ry + rz * rz + c2)
-        vy -= rz * g
-        vz += ry * g
-    return vx, vy, vz
-
-
-def horseshoe_velocity(P, A, B, core: float = 1e-9, chunk: int = 64) -> np.ndarray:
-    """Velocity per unit circulation at points ``P`` (n, 3) induced by the horseshoe
-    vortices with bound segments ``A[j] -> B[j]`` (m, 3) and semi-infinite trailing legs
-    along +x out of B[j] and (coming from +x infinity) into A[j].
-
-    Positive circulation with A -> B along +y gives lift up for a freestream along +x
-    (and downwash behind the bound segment).  Returns (n, m, 3).  ``core`` (length) is
-    added in quadrature to the distance from each vortex line (numerical safety for
-    points on or near a line; the velocity on a line's extension is zero).  Evaluated in
-    blocks of ``chunk`` points to stay in cache.
-    """
-    P, A, B = (np.asarray(a, float) for a in (P, A, B))
-    c2 = float(core) ** 2
-    out = np.empty((len(P), len(A), 3))
-    for i0 in range(0, len(P), chunk):
-        vx, vy, vz = _segments_3d(P[i0:i0 + chunk], A, B, c2)
-        out[i0:i0 + chunk, :, 0], out[i0:i0 + chunk, :, 1], out[i0:i0 + chunk, :, 2] = vx, vy, vz
-    return out / FOUR_PI
-
-
-def _planar_lattice_w(P, A, B, ns, nc, c2, chunk=64):
-    """Normal (z) velocity per unit circulation at the planar collocation points P of the
-    planar lattice's horseshoes (strip-major A, B) plus their mirror images in y = 0.
-
-    Neighbouring strips share their trailing-leg lines (B of strip j = A of strip j+1),
-    so the legs are evaluated once per strip-edge point: horseshoe (j, k) =
-    bound + leg(edge j+1) - leg(edge j); its image = image bound + leg'(edge j) -
-    leg'(edge j+1) with leg' from the mirrored edge points."""
-    m = ns * nc
-    Ar, Br = A.reshape(ns, nc, 3), B.reshape(ns, nc, 3)
-    E = np.concatenate([Ar[:, :, :2], Br[-1:, :, :2]], axis=0).reshape(-1, 2)   # ((ns+1) nc, 2)
-    ne = len(E)
-    # bound segments: real A -> B, image B' -> A' (y negated)
-    Sx = np.concatenate([A[:, 0], B[:, 0]])[None, :]
-    Sy = np.concatenate([A[:, 1], -B[:, 1]])[None, :]
-    Ex = np.concatenate([B[:, 0], A[:, 0]])[None, :]
-    Ey = np.concatenate([B[:, 1], -A[:, 1]])[None, :]
-    Lx = np.concatenate([E[:, 0], E[:, 0]])[None, :]
-    Ly = np.concatenate([E[:, 1], -E[:, 1]])[None, :]
-    out = np.empty((len(P), m))
-    for i0 in range(0, len(P), chunk):
-        px, py = P[i0:i0 + chunk, 0:1], P[i0:i0 + chunk, 1:2]
-        wb = _bound_planar(px, py, Sx, Sy, Ex, Ey, c2)
-        wl = _leg_planar(px, py, Lx, Ly, c2)
-        D = (wl[:, :ne] - wl[:, ne:]).reshape(-1, ns + 1, nc)
-        out[i0:i0 + chunk] = wb[:, :m] + wb[:, m:] + (D[:, 1:] - D[:, :-1]).reshape(-1, m)
-    out /= FOUR_PI
-    return out
-
-
-def _mirror(p):
-    q = np.array(p, float, copy=True)
-    q[:, 1] *= -1.0
-    return q
-
-
-# -- results ---------------------------------------------------------------------------
-
-@dataclass
-class VLMResult:
-    """One solution.  Coefficients are full-wing values on the reference S_ref, c_ref;
-    forces (lbf) and moments (lbf in) are for the half wing at ``q_psi``.
-
-    Panel arrays (n_panels,), panel p = j n_chord + k: ``gamma`` (Gamma/V, in), ``dcp``
-    (lower - upper pressure over q), ``force_lbf`` (normal force = lift in linear theory),
-    ``x_force``/``y_force`` (bound-segment midpoints, where the force acts), ``x_center``/
-    ``y_center`` (panel centres), ``area`` (in^2).  Strip arrays (n_span,): ``y_strip``
-    (mid-span), ``chord_strip`` (mean chord = area/width), ``y_control`` (the collocation
-    station, where the strip circulation samples the spanwise circulation), ``cl`` (section
-    lift coefficient 2 Gamma / (V c(y_control))), ``ccl_cref`` (c cl / c_ref =
-    2 Gamma / (V c_ref)), ``lift_per_span`` (lbf/in).  Station arrays (n_span + 1,) at ``y_edges``: ``shear_lbf``,
-    ``bending_lbf_in``, ``torque_lbf_in`` (see the module docstring for signs and axes).
-    ``downwash_trefftz``: the Trefftz-plane w_T/V at ``y_control``.
-    """
-    alpha_deg: float
-    mach: float
-    q_psi: float
-    CL: float
-    CDi: float
-    Cm: float
-    e: float
-    lift_lbf: float
-    drag_induced_lbf: float
-    moment_lbf_in: float
-    S_ref: float
-    c_ref: float
-    b_ref: float
-    x_ref: float
-    gamma: np.ndarray
-    dcp: np.ndarray
-    force_lbf: np.ndarray
-    x_force: np.ndarray
-    y_force: np.ndarray
-    x_center: np.ndarray
-    y_center: np.ndarray
-    area: np.ndarray
-    y_strip: np.ndarray
-    y_control: np.ndarray
-    chord_strip: np.ndarray
-    cl: np.ndarray
-    ccl_cref: np.ndarray
-    lift_per_span: np.ndarray
-    y_edges: np.ndarray
-    shear_lbf: np.ndarray
-    bending_lbf_in: np.ndarray
-    torque_lbf_in: np.ndarray
-    x_torque_axis: np.ndarray
-    downwash_trefftz: np.ndarray
-    n_chord: int
-    n_span: int
-    warning: str | None = None
-    trim: dict | None = None
-    units: dict = field(default_factory=lambda: dict(_UNITS))
-
-    @property
-    def root_shear_lbf(self) -> float:
-        return float(self.shear_lbf[0])
-
-    @property
-    def root_bending_lbf_in(self) -> float:
-        return float(self.bending_lbf_in[0])
-
-    @property
-    def root_torque_lbf_in(self) -> float:
-        return float(self.torque_lbf_in[0])
-
-    @property
-    def pressure_psi(self) -> np.ndarray:
-        """Panel pressure difference dCp q (psi), lower minus upper (acts upward)."""
-        return self.dcp * self.q_psi
-
-    def to_dict(self) -> dict:
-        """JSON-ready: arrays as lists, non-finite numbers as None, plus the root values."""
-        d = {}
-        for f in fields(self):
-            d[f.name] = _jsonable(getattr(self, f.name))
-        d["root_shear_lbf"] = self.root_shear_lbf
-        d["root_bending_lbf_in"] = self.root_bending_lbf_in
-        d["root_torque_lbf_in"] = self.root_torque_lbf_in
-        return d
-
-
-def _jsonable(v):
-    if isinstance(v, np.ndarray):
-        return [_jsonable(x) for x in v.tolist()] if v.dtype.kind == "f" else v.tolist()
-    if isinstance(v, (float, np.floating)):
-        return float(v) if math.isfinite(v) else None
-    if isinstance(v, (np.integer,)):
-        return int(v)
-    if isinstance(v, dict):
-        return {k: _jsonable(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_jsonable(x) for x in v]
-    return v
-
-
-_UNITS = {"alpha_deg": "deg", "q_psi": "psi", "lift_lbf": "lbf (half wing)",
-          "drag_induced_lbf": "lbf (half wing)", "moment_lbf_in": "lbf in (half wing, nose up)",
-          "S_ref": "in^2 (full wing)", "c_ref": "in", "b_ref": "in", "x_ref": "in", "gamma": "in (Gamma/V)",
-          "dcp": "-", "force_lbf": "lbf", "x_force": "in", "y_force": "in", "x_center": "in",
-          "y_center": "in", "area": "in^2", "y_strip": "in", "y_control": "in",
-          "downwash_trefftz": "- (w/V)", "chord_strip": "in", "cl": "-",
-          "ccl_cref": "-", "lift_per_span": "lbf/in", "y_edges": "in", "shear_lbf": "lbf",
-          "bending_lbf_in": "lbf in", "torque_lbf_in": "lbf in", "x_torque_axis": "in"}
 
 
 # -- the lattice -----------------------------------------------------------------------
@@ -502,18 +196,8 @@ class VortexLattice:
         self.x_le_strip = 0.5 * (xle_e[:-1] + xle_e[1:])
         self.x_collocation, self.y_collocation = self.C[:, 0], self.C[:, 1]
         self.s_collocation = Sc.reshape(-1)
-        # influence matrix (stretched x for compressibility), real + mirror horseshoes
-        st = np.array([1.0 / self.beta, 1.0, 1.0])
-        Ps, As, Bs = self.C * st, self.A * st, self.B * st
-        n = self.normal
-        if surface == "planar":
-            aic = _planar_lattice_w(Ps, As, Bs, ns, nc, self.core ** 2) * n[:, 2:3]
-        else:
-            m = self.n_panels
-            V = horseshoe_velocity(Ps, np.vstack([As, _mirror(Bs)]), np.vstack([Bs, _mirror(As)]), self.core)
-            V = V[:, :m] + V[:, m:]
-            # physical velocity from the stretched problem: u = u'/beta (phi = phi'(x/beta, y, z))
-            aic = (V[..., 0] / self.beta) * n[:, 0:1] + V[..., 1] * n[:, 1:2] + V[..., 2] * n[:, 2:3]
+        # influence matrix with the mirror horseshoes (engine.aero.influence), factorised once
+        aic = influence_matrix(self.C, self.A, self.B, self.normal, self.beta, self.core, surface, ns, nc)
         self.aic = aic
         self._lu = lu_factor(aic, check_finite=False)
         # Trefftz-plane kernel: downwash at the strips' control stations per unit shed

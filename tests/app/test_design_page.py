@@ -26,13 +26,13 @@ import pytest
 import engine
 import engine.design
 import engine.design.presets
-from app import designs as D
+from app.designs import builder, fields, files, form_values, kept_skins, presets
 
 # ------------------------------------------------------------------ helpers
 
 
 def _default_values():
-    values, template = D.values_from_design(D.default_design())
+    values, template = form_values.values_from_design(presets.default_design())
     return values, template
 
 
@@ -43,20 +43,20 @@ def _layers(design, which="upper"):
 # ------------------------------------------------------------ design builder
 
 def test_the_preset_menu_lists_every_wing_preset():
-    options = dict(D.preset_options())
-    assert set(options) == set(D.wing_presets()) and "henson-tow-steered-wing" in options
-    for name in (D.DEFAULT_PRESET, "business-jet", "henson-core-filled-wing", "henson-trapezoidal-plate"):
+    options = dict(presets.preset_options())
+    assert set(options) == set(presets.wing_presets()) and "henson-tow-steered-wing" in options
+    for name in (presets.DEFAULT_PRESET, "business-jet", "henson-core-filled-wing", "henson-trapezoidal-plate"):
         assert options[name] is None, f"{name}: {options[name]}"
 
 
-@pytest.mark.parametrize("name", [n for n, reason in D.preset_options() if reason is None])
+@pytest.mark.parametrize("name", [n for n, reason in presets.preset_options() if reason is None])
 def test_every_wing_preset_round_trips_through_the_inputs(name):
     """Preset -> inputs -> design is the preset itself (same hash, so the cache and the
     CLI agree with the page)."""
     preset = engine.design.presets.load_design(name)
-    built, values, template = D.check_design(preset)
+    built, values, template = files.check_design(preset)
     assert engine.design.design_hash(built) == engine.design.design_hash(preset)
-    again = D.build_design(*D.values_from_design(built))
+    again = builder.build_design(*form_values.values_from_design(built))
     assert engine.design.design_hash(again) == engine.design.design_hash(built)
 
 
@@ -64,7 +64,7 @@ def test_ply_percentages_always_sum_to_100_percent():
     values, template = _default_values()
     for p0, p45 in [(60, 30), (33.3333, 50), (0, 100), (100, 0), (25, 25), (12.5, 37.5)]:
         values.update({"p0": p0, "p45": p45, "t-root": 0.2, "t-tip": 0.08})
-        design = D.build_design(values, template)
+        design = builder.build_design(values, template)
         layers = _layers(design)
         assert {ly["phi"] for ly in layers} <= {0, 45, -45, 90}
         for end, total in (("root", 0.2), ("tip", 0.08)):
@@ -75,27 +75,27 @@ def test_ply_percentages_always_sum_to_100_percent():
             assert 100 * t.get(90, 0) / total == pytest.approx(100 - p0 - p45, abs=1e-3)
         assert all(ly["thickness"]["root"] > 0 for ly in layers)  # 0 % layers left out
         engine.design.from_dict(design)
-    assert D.ply_percentages(60, 30) == {0.0: 60, 45.0: 15, -45.0: 15, 90.0: 10}
+    assert fields.ply_percentages(60, 30) == {0.0: 60, 45.0: 15, -45.0: 15, 90.0: 10}
     values.update({"p0": 70, "p45": 40})
-    with pytest.raises(D.FormError, match="exceed 100 %"):
-        D.build_design(values, template)
+    with pytest.raises(fields.FormError, match="exceed 100 %"):
+        builder.build_design(values, template)
 
 
 def test_lower_equals_upper_toggle():
     values, template = _default_values()
     values.update({"lower-same": ["same"], "lower-theta0": 10, "lower-theta1": 20})
-    same = D.build_design(values, template)
+    same = builder.build_design(values, template)
     assert same["structure"]["skins"]["lower"] == "upper"
 
     values["lower-same"] = []
-    own = D.build_design(values, template)
+    own = builder.build_design(values, template)
     lower = own["structure"]["skins"]["lower"]
     assert (lower["theta0"], lower["theta1"]) == (10, 20)
     assert lower["layers"] == _layers(own)  # the skins share the layers
     assert engine.design.design_hash(own) != engine.design.design_hash(same)
     engine.design.from_dict(own)
     # a design with its own lower skin comes back with the toggle off
-    back, _ = D.values_from_design(own)
+    back, _ = form_values.values_from_design(own)
     assert back["lower-same"] == [] and (back["lower-theta0"], back["lower-theta1"]) == (10, 20)
 
 
@@ -104,7 +104,7 @@ def test_member_positions_default_to_even_spacing_or_follow_the_list():
 
     values, template = _default_values()
     values.update({"nspars": 4, "spar-positions": "", "nribs": 6, "rib-positions": " "})
-    design = D.build_design(values, template)
+    design = builder.build_design(values, template)
     st = design["structure"]
     assert "positions" not in st["spars"] and "positions" not in st["ribs"]
     canon = engine.design.to_dict(engine.design.from_dict(design))["structure"]
@@ -113,7 +113,7 @@ def test_member_positions_default_to_even_spacing_or_follow_the_list():
     np.testing.assert_allclose(Ribs(6).fractions, np.linspace(0, 1, 6))  # root to tip
 
     values.update({"spar-positions": "0.15, 0.4 0.6;0.75", "rib-positions": "0,0.2,0.4,0.6,0.8,1"})
-    design = D.build_design(values, template)
+    design = builder.build_design(values, template)
     assert design["structure"]["spars"]["positions"] == [0.15, 0.4, 0.6, 0.75]
     assert design["structure"]["ribs"]["positions"] == [0, 0.2, 0.4, 0.6, 0.8, 1]
     engine.design.from_dict(design)
@@ -122,8 +122,8 @@ def test_member_positions_default_to_even_spacing_or_follow_the_list():
                           ("0.2, 0.4, 0.6, 1.2", "fraction from 0 to 1"),
                           ("0.2, x, 0.6, 0.8", "not a number")]:
         values["spar-positions"] = text
-        with pytest.raises(D.FormError, match=message):
-            D.build_design(values, template)
+        with pytest.raises(fields.FormError, match=message):
+            builder.build_design(values, template)
 
 
 def test_inputs_outside_their_bounds_name_the_input_and_unit():
@@ -133,21 +133,21 @@ def test_inputs_outside_their_bounds_name_the_input_and_unit():
                               ("nspars", 2.5, "whole number"), ("order", 15, "outside 4 to 14"),
                               ("taper", "abc", "not a number")]:
         v = dict(values, **{key: bad})
-        with pytest.raises(D.FormError, match=message):
-            D.build_design(v, template)
+        with pytest.raises(fields.FormError, match=message):
+            builder.build_design(v, template)
     v = dict(values, **{"airfoil-root": "24x2"})
-    with pytest.raises(D.FormError, match="not a NACA 4-digit code"):
-        D.build_design(v, template)
+    with pytest.raises(fields.FormError, match="not a NACA 4-digit code"):
+        builder.build_design(v, template)
 
 
 def test_sections_are_naca_codes_scaled_to_the_thickness_inputs():
     values, template = _default_values()
     values.update({"airfoil-root": "2412", "tc-root": 0.12, "airfoil-tip": "naca 2412", "tc-tip": 0.09})
-    af = D.build_design(values, template)["planform"]["airfoils"]
+    af = builder.build_design(values, template)["planform"]["airfoils"]
     assert af["root"] == "NACA2412"                      # the code's own t/c: no scaling
     assert af["tip"] == {"naca": "2412", "tc": 0.09}     # camber of 2412, t/c 0.09
     values.update({"airfoil-root": "box", "tc-root": 0.08})
-    design = D.build_design(values, template)
+    design = builder.build_design(values, template)
     assert design["planform"]["airfoils"]["root"] == {"box": 0.08}
     from engine.geometry.planform import Planform
 
@@ -161,15 +161,15 @@ def test_shared_link_round_trip_restores_the_design():
     values, template = _default_values()
     values.update({"sweep": 22.5, "nspars": 7, "lower-same": [], "lower-theta0": -5,
                    "lower-theta1": 15, "name": "link test ± unicode"})
-    design = D.build_design(values, template)
-    token = D.encode_design(design)
+    design = builder.build_design(values, template)
+    token = files.encode_design(design)
     assert set(token) <= set("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_")
     assert len(token) < 2500  # a design file fits a link comfortably
-    assert D.decode_design(token) == design
-    restored, back, _ = D.check_design(D.decode_design(token))
+    assert files.decode_design(token) == design
+    restored, back, _ = files.check_design(files.decode_design(token))
     assert engine.design.design_hash(restored) == engine.design.design_hash(design)
     assert back["sweep"] == 22.5 and back["nspars"] == 7 and back["lower-same"] == []
-    assert D.encode_design(design) == token  # deterministic (key-sorted canonical JSON)
+    assert files.encode_design(design) == token  # deterministic (key-sorted canonical JSON)
 
 
 @pytest.mark.parametrize("token, message", [
@@ -177,60 +177,60 @@ def test_shared_link_round_trip_restores_the_design():
     (None, "no design"),
 ])
 def test_damaged_links_are_rejected_with_a_message(token, message):
-    with pytest.raises(D.DesignFileError, match=message):
-        D.decode_design(token)
+    with pytest.raises(fields.DesignFileError, match=message):
+        files.decode_design(token)
 
 
 def test_truncated_and_foreign_links_are_rejected():
-    design = D.default_design()
-    token = D.encode_design(design)
-    with pytest.raises(D.DesignFileError):
-        D.decode_design(token[: len(token) // 2])
+    design = presets.default_design()
+    token = files.encode_design(design)
+    with pytest.raises(fields.DesignFileError):
+        files.decode_design(token[: len(token) // 2])
     import base64
     import zlib
 
     plate = base64.urlsafe_b64encode(zlib.compress(b'{"kind": "plate"}')).decode().rstrip("=")
-    with pytest.raises(D.DesignFileError, match="not a wing"):
-        D.check_design(D.decode_design(plate))
+    with pytest.raises(fields.DesignFileError, match="not a wing"):
+        files.check_design(files.decode_design(plate))
 
 
 def test_uploaded_files_bad_json_spec_errors_and_unsupported_features():
     import base64
 
-    with pytest.raises(D.DesignFileError, match=r"not valid JSON: .* line 1, column 2"):
-        D.read_design_file("data:application/json;base64," + base64.b64encode(b"{oops").decode(), "bad.json")
-    good = json.dumps(D.default_design()).encode()
-    assert D.read_design_file("data:application/json;base64," + base64.b64encode(good).decode()) \
-        == D.default_design()
-    bad = D.default_design()
+    with pytest.raises(fields.DesignFileError, match=r"not valid JSON: .* line 1, column 2"):
+        files.read_design_file("data:application/json;base64," + base64.b64encode(b"{oops").decode(), "bad.json")
+    good = json.dumps(presets.default_design()).encode()
+    assert files.read_design_file("data:application/json;base64," + base64.b64encode(good).decode()) \
+        == presets.default_design()
+    bad = presets.default_design()
     bad["planform"]["semispan"] = -5
-    with pytest.raises(D.DesignFileError, match="invalid design"):
-        D.check_design(bad)
+    with pytest.raises(fields.DesignFileError, match="invalid design"):
+        files.check_design(bad)
     # skins the inputs cannot show are kept as they are (tests/app/test_design_sized_skins.py)
-    steered = D.default_design()
+    steered = presets.default_design()
     steered["structure"]["skins"]["upper"]["layers"][0].update({"theta0": 0, "theta1": 10})
-    kept, _values, template = D.check_design(steered)
+    kept, _values, template = files.check_design(steered)
     assert kept["structure"]["skins"]["upper"] == steered["structure"]["skins"]["upper"]
-    assert "its own path" in D.sized_skins(template)["reason"]
-    afile = D.default_design()
+    assert "its own path" in kept_skins.sized_skins(template)["reason"]
+    afile = presets.default_design()
     afile["planform"]["airfoils"]["root"] = {"file": "/etc/passwd"}
-    with pytest.raises(D.DesignFileError, match="no airfoil files"):
-        D.check_design(afile)  # screened before anything reads the file
-    far = D.default_design()
+    with pytest.raises(fields.DesignFileError, match="no airfoil files"):
+        files.check_design(afile)  # screened before anything reads the file
+    far = presets.default_design()
     far["planform"]["sweep_le_deg"] = 60
-    with pytest.raises(D.DesignFileError, match="outside the page's ranges"):
-        D.check_design(far)
-    assert D.design_filename({"name": "Henson wing (Tables 4-1/4-3)"}) == "Henson-wing-Tables-4-1-4-3.json"
+    with pytest.raises(fields.DesignFileError, match="outside the page's ranges"):
+        files.check_design(far)
+    assert files.design_filename({"name": "Henson wing (Tables 4-1/4-3)"}) == "Henson-wing-Tables-4-1-4-3.json"
 
 
 # ------------------------------------------------------------------ figures
 
 def test_tow_paths_follow_the_path_law_and_stay_on_the_planform():
-    from app import wing_figures as WF
+    from app.wing_figures import planform
     from engine.geometry.planform import Planform
 
     pf = Planform.from_dict({"semispan": 192, "root_chord": 72, "tip_chord": 35, "sweep_le_deg": 30})
-    curves = WF.tow_path_curves(pf, 0.0, -30.0)
+    curves = planform.tow_path_curves(pf, 0.0, -30.0)
     assert len(curves) >= 8
     for c in curves:
         x, y, th = c["x"], c["y"], c["theta"]
@@ -242,33 +242,33 @@ def test_tow_paths_follow_the_path_law_and_stay_on_the_planform():
             mid = 0.5 * (th[1:-2] + th[2:-1])
             np.testing.assert_allclose(dxdy, -np.tan(np.radians(mid)), atol=2e-3)
     # straight fibres along +y: the paths are lines of constant x
-    for c in WF.tow_path_curves(pf, 0.0, 0.0):
+    for c in planform.tow_path_curves(pf, 0.0, 0.0):
         np.testing.assert_allclose(c["x"], c["x"][0], atol=1e-9)
 
 
 def test_result_figures_carry_units_and_the_engine_numbers():
-    from app import wing_figures as WF
+    from app.wing_figures import modes, planform, static, weight
 
-    design = D.default_design()
+    design = presets.default_design()
     design["order"] = 5  # quick
     result = engine.run(design)
-    fig = WF.planform_figure(design)
+    fig = planform.planform_figure(design)
     names = [t.name or "" for t in fig.data]
     assert "spars (5)" in names and "ribs (10)" in names
     assert any("tow paths" in n for n in names)
     assert fig.layout.xaxis.title.text == "y, spanwise (in)" and fig.layout.yaxis.scaleanchor == "x"
 
-    fig = WF.mode_figure(result, 1)
+    fig = modes.mode_figure(result, 1)
     assert fig.data[0].type == "surface"
     f2 = result["modes"]["frequencies_hz"][1]
     assert f"{f2:.4g} Hz" in fig.layout.title.text and result["modes"]["labels"][1] in fig.layout.title.text
 
-    fig = WF.weight_figure(result)
+    fig = weight.weight_figure(result)
     total = result["weight"]["total"]
     assert sum(fig.data[0].y) == pytest.approx(total, rel=1e-9)
     assert f"{total:.1f} lb" in fig.layout.title.text and fig.layout.yaxis.title.text == "weight (lb)"
 
-    fig = WF.static_figure(result, 0)
+    fig = static.static_figure(result, 0)
     assert fig.data[0].type == "heatmap" and fig.data[0].colorbar.title.text == "w (in)"
     assert fig.data[0].zmin == -fig.data[0].zmax and fig.data[0].colorscale  # diverging, 0 centred
     z = np.array(fig.data[0].z, dtype=float)
@@ -296,78 +296,78 @@ def test_run_callback_keeps_the_last_good_design_on_an_error(dash_app):
 
 def test_flight_inputs_build_the_flight_dict():
     jet = engine.design.presets.load_design("business-jet")
-    values, template = D.values_from_design(jet)
+    values, template = form_values.values_from_design(jet)
     assert values["aeroelastic"] == ["on"] and values["mach"] == 0.8
     assert (values["atmosphere"], values["density"]) == ("density", 0.002377)
     assert (values["flight-mode"], values["load-factor"], values["weight"]) == ("trim", 2.5, 45000)
-    design = D.build_design(values, template)
+    design = builder.build_design(values, template)
     assert design["flight"] == jet["flight"] and "aeroelastic" in design["analyses"]
     # altitude and a fixed alpha; the lattice settings stay
     values.update({"atmosphere": "altitude", "altitude": 35000, "flight-mode": "alpha", "alpha": 3})
-    fl = D.build_design(values, template)["flight"]
+    fl = builder.build_design(values, template)["flight"]
     assert fl == {"mach": 0.8, "altitude_ft": 35000, "alpha_deg": 3, "vlm": jet["flight"]["vlm"]}
-    engine.design.from_dict(D.build_design(values, template))
+    engine.design.from_dict(builder.build_design(values, template))
     # off: no flight analysis
     values["aeroelastic"] = []
-    assert "aeroelastic" not in D.build_design(values, template)["analyses"]
-    with pytest.raises(D.FormError, match=r"Mach number: 0.97 is outside 0 to 0.95"):
-        D.build_design(dict(values, aeroelastic=["on"], mach=0.97), template)
+    assert "aeroelastic" not in builder.build_design(values, template)["analyses"]
+    with pytest.raises(fields.FormError, match=r"Mach number: 0.97 is outside 0 to 0.95"):
+        builder.build_design(dict(values, aeroelastic=["on"], mach=0.97), template)
     # the tow-steered wing has none: the box is off, the defaults sensible, no flight dict
     values, template = _default_values()
     assert values["aeroelastic"] == [] and 0 <= values["mach"] <= 0.95
-    design = D.build_design(values, template)
+    design = builder.build_design(values, template)
     assert "flight" not in design and "aeroelastic" not in design["analyses"]
-    design = D.build_design(dict(values, aeroelastic=["on"]), template)
+    design = builder.build_design(dict(values, aeroelastic=["on"]), template)
     assert design["flight"]["altitude_ft"] == values["altitude"] and "aeroelastic" in design["analyses"]
     engine.design.from_dict(design)
 
 
 def test_elliptic_reference_carries_the_same_lift_and_margin_colours():
-    from app import wing_figures as WF
+    from app.wing_figures import lift, margins
 
     s = 200.0
     y = s * 0.5 * (1 - np.cos(np.pi * (np.arange(40) + 0.5) / 40))  # strip centres
     ccl = 0.3 * (1 - y / s) + 0.1
-    ell = WF.elliptic_reference(y, ccl, s)
-    assert WF.span_integral(y, ell, s) == pytest.approx(WF.span_integral(y, ccl, s), rel=1e-2)
+    ell = lift.elliptic_reference(y, ccl, s)
+    assert lift.span_integral(y, ell, s) == pytest.approx(lift.span_integral(y, ccl, s), rel=1e-2)
     assert np.all(np.diff(ell) <= 1e-12)  # falls towards the tip
     exact = 0.5 * np.sqrt(1 - (y / s) ** 2)
-    np.testing.assert_allclose(WF.elliptic_reference(y, exact, s), exact, rtol=2e-3)
-    assert WF.margin_colour(None) == WF.NO_BUCKLING
-    assert WF.margin_colour(-5) == WF.margin_colour(-1) == "#7f0000"   # clamped
-    assert WF.margin_colour(9) == WF.margin_colour(2) == "#1d5f8a"
-    r, g, b = (int(WF.margin_colour(-0.2)[k:k + 2], 16) for k in (1, 3, 5))
+    np.testing.assert_allclose(lift.elliptic_reference(y, exact, s), exact, rtol=2e-3)
+    assert margins.margin_colour(None) == margins.NO_BUCKLING
+    assert margins.margin_colour(-5) == margins.margin_colour(-1) == "#7f0000"   # clamped
+    assert margins.margin_colour(9) == margins.margin_colour(2) == "#1d5f8a"
+    r, g, b = (int(margins.margin_colour(-0.2)[k:k + 2], 16) for k in (1, 3, 5))
     assert r > g + 40 and r > b + 40                                   # negative: red
-    r, g, b = (int(WF.margin_colour(0.5)[k:k + 2], 16) for k in (1, 3, 5))
+    r, g, b = (int(margins.margin_colour(0.5)[k:k + 2], 16) for k in (1, 3, 5))
     assert g > r                                                       # positive: not red
 
 
 def test_lift_and_margin_figures_show_the_engine_numbers():
-    import app.pages.design as page
-    from app import wing_figures as WF
+    from app import design_views
+    from app.wing_figures import lift, margins
 
     r = engine.run(engine.design.presets.load_design("business-jet"))
-    fig = WF.lift_figure(r)
+    fig = lift.lift_figure(r)
     names = [t.name for t in fig.data]
     assert {"c·cl/c_ref, rigid", "c·cl/c_ref, elastic", "cl, rigid", "cl, elastic",
             "elliptic, same lift"} <= set(names)
     dashes = {t.name: t.line.dash for t in fig.data}
     assert dashes["cl, rigid"] == "dash" and dashes["cl, elastic"] == "solid"
     assert fig.layout.xaxis2.title.text == "y, spanwise (in)"
-    caption = str(page.lift_caption(r))
+    caption = str(design_views.lift_caption(r))
     assert "warning-badge" in caption and "linear-range" in caption
-    i = WF.critical_case(r)
+    i = margins.critical_case(r)
     case = r["margins"]["cases"][i]
     assert case["name"] == "elastic aero loads"
-    k = WF.critical_layer(case)
-    fig = WF.strain_margin_figure(r, i, k)
+    k = margins.critical_layer(case)
+    fig = margins.strain_margin_figure(r, i, k)
     assert f"min {case['strain']['layers'][k]['min_margin']:+.3f}" in fig.layout.title.text
-    assert (fig.data[0].zmin, fig.data[0].zmax) == WF.MARGIN_RANGE
-    fig = WF.buckling_figure(r, i, "upper")
+    assert (fig.data[0].zmin, fig.data[0].zmax) == margins.MARGIN_RANGE
+    fig = margins.buckling_figure(r, i, "upper")
     up = [p["margin"] for p in case["buckling"]["panels"]
           if p["surface"] == "upper" and p["margin"] is not None]
     assert f"min {min(up):+.3f}" in fig.layout.title.text
-    opts = page.margin_case_options(r)
+    opts = design_views.margin_case_options(r)
     assert [o["name"] for o in opts] == [c["name"] for c in r["margins"]["cases"]]
 
 
@@ -471,7 +471,7 @@ def test_design_page_sliders_sweep_spars_and_timing(dash_duo, dash_app):
     _wait_idle(dash_duo)
     t_first = time.perf_counter() - t_start
 
-    preset = engine.run(engine.design.presets.load_design(D.DEFAULT_PRESET))
+    preset = engine.run(engine.design.presets.load_design(presets.DEFAULT_PRESET))
     f1 = _f1(dash_duo)
     assert f1 == pytest.approx(preset["modes"]["frequencies_hz"][0], rel=1e-4)
     assert _text(dash_duo, "#design-dof") == str(preset["dof"])
@@ -569,7 +569,7 @@ def test_design_page_presets_links_files(dash_duo, dash_app, tmp_path):
     msg = _text(dash_duo, "#design-load-message")
     assert "broken.json" in msg and "not valid JSON" in msg and "unchanged" in msg
     invalid = tmp_path / "invalid.json"
-    d = D.default_design()
+    d = presets.default_design()
     d["structure"]["spars"]["cap"]["width"] = -2
     invalid.write_text(json.dumps(d))
     dash_duo.find_element("#design-upload input[type=file]").send_keys(str(invalid))

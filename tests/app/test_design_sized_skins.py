@@ -29,7 +29,7 @@ import pytest
 
 import engine
 import engine.design
-from app import designs as D
+from app.designs import builder, fields, files, form_values, kept_skins, presets
 from engine.structures.wing import legendre_field
 
 
@@ -77,8 +77,8 @@ def _end_thickness(layer, eta):
 def test_the_sized_design_is_not_representable_by_the_inputs(sized):
     layers = _skins(sized)["upper"]["layers"]
     assert all("coefficients" in ly["thickness"] for ly in layers)
-    with pytest.raises(D.DesignFileError, match="Legendre"):
-        D._skin_values(engine.design.to_dict(engine.design.from_dict(sized))["structure"]["skins"]["upper"],
+    with pytest.raises(fields.DesignFileError, match="Legendre"):
+        form_values._skin_values(engine.design.to_dict(engine.design.from_dict(sized))["structure"]["skins"]["upper"],
                        "structure.skins.upper")
 
 
@@ -87,64 +87,64 @@ def test_sized_design_round_trips_through_the_page_state_exactly(which, request,
     import app.pages.design as page
 
     sized = request.getfixturevalue(which)
-    built, values, template = D.check_design(sized)
+    built, values, template = files.check_design(sized)
     assert _skins(built) == _skins(sized)                     # verbatim, every coefficient
     assert engine.design.design_hash(built) == engine.design.design_hash(sized)
-    kept = D.sized_skins(template)
+    kept = kept_skins.sized_skins(template)
     assert kept is not None and "Legendre" in kept["reason"]
-    assert set(D.locked_keys(template)) == set(D.SKIN_THICKNESS_KEYS)   # angles stay editable
+    assert set(kept_skins.locked_keys(template)) == set(fields.SKIN_THICKNESS_KEYS)   # angles stay editable
     # through the stores (JSON), as the page holds them
-    again = D.build_design(_through_store(values), _through_store(template))
+    again = builder.build_design(_through_store(values), _through_store(template))
     assert _skins(again) == _skins(sized)
     # the shared link
-    token = D.encode_design(again)
-    linked, _v, t_link = D.check_design(D.decode_design(token))
-    assert _skins(linked) == _skins(sized) and D.sized_skins(t_link) is not None
+    token = files.encode_design(again)
+    linked, _v, t_link = files.check_design(files.decode_design(token))
+    assert _skins(linked) == _skins(sized) and kept_skins.sized_skins(t_link) is not None
     # save (the page's download) -> upload
     res = page.run_design(values=values, template=template, m_value=0, c_value=0)
     assert res["error_hidden"] and _skins(res["current"]["design"]) == _skins(sized)
-    assert D.decode_design(res["share"].split("?d=")[1]) == res["current"]["design"]
+    assert files.decode_design(res["share"].split("?d=")[1]) == res["current"]["design"]
     saved = page.save_design(1, res["current"])["content"]
     import base64
 
     upload = "data:application/json;base64," + base64.b64encode(saved.encode()).decode()
-    reloaded, _v, _t = D.check_design(D.read_design_file(upload, "sized.json"))
+    reloaded, _v, _t = files.check_design(files.read_design_file(upload, "sized.json"))
     assert _skins(reloaded) == _skins(sized)
     assert engine.design.design_hash(reloaded) == engine.design.design_hash(sized)
 
 
 def test_other_inputs_rebuild_the_design_around_the_kept_skins(sized):
-    _built, values, template = D.check_design(sized)
+    _built, values, template = files.check_design(sized)
     # planform, spars, order: the skins stay as they are
-    d = D.build_design(dict(values, semispan=260, nspars=6, order=6, sweep=25,
+    d = builder.build_design(dict(values, semispan=260, nspars=6, order=6, sweep=25,
                                 **{"spar-positions": ""}), template)
     assert _skins(d) == _skins(sized)
     assert d["planform"]["semispan"] == 260 and d["structure"]["spars"]["count"] == 6
     engine.design.from_dict(d)
     # the thickness inputs are unused (even a bad value)
-    d = D.build_design(dict(values, **{"t-root": "oops", "p0": 300}), template)
+    d = builder.build_design(dict(values, **{"t-root": "oops", "p0": 300}), template)
     assert _skins(d) == _skins(sized)
     # an angle input changes that skin's path, not its layers
-    d = D.build_design(dict(values, **{"upper-theta0": -10}), template)
+    d = builder.build_design(dict(values, **{"upper-theta0": -10}), template)
     up, lo = _skins(d)["upper"], _skins(d)["lower"]
     assert (up["theta0"], up["theta1"]) == (-10, values["upper-theta1"])
     assert up["layers"] == _skins(sized)["upper"]["layers"]
     assert lo == _skins(sized)["lower"]
     engine.design.from_dict(d)
     # a bad angle is reported as for any input
-    with pytest.raises(D.FormError, match=r"Upper θ0 \(root\) \(deg\): 95 is outside"):
-        D.build_design(dict(values, **{"upper-theta0": 95}), template)
+    with pytest.raises(fields.FormError, match=r"Upper θ0 \(root\) \(deg\): 95 is outside"):
+        builder.build_design(dict(values, **{"upper-theta0": 95}), template)
     # the planform figure's paths are the kept skins'
-    g = D.geometry_of(D.build_design(values, template))
+    g = builder.geometry_of(builder.build_design(values, template))
     assert g["upper"] == [_skins(sized)["upper"]["theta0"], _skins(sized)["upper"]["theta1"]]
 
 
 @pytest.mark.parametrize("which", ["sized", "sized_one_layer"])
 def test_replace_with_editable_skins_matches_the_engine_evaluation(which, request):
     sized = request.getfixturevalue(which)
-    _built, values, template = D.check_design(sized)
-    new_values, new_template, notes = D.replace_sized_skins(template)
-    assert D.sized_skins(new_template) is None and D.locked_keys(new_template) == ()
+    _built, values, template = files.check_design(sized)
+    new_values, new_template, notes = kept_skins.replace_sized_skins(template)
+    assert kept_skins.sized_skins(new_template) is None and kept_skins.locked_keys(new_template) == ()
     skins = [_skins(sized)["upper"], _skins(sized)["lower"]]
     root = {p: np.mean([sum(_end_thickness(ly, -1.0) for ly in sk["layers"] if ly["phi"] == p)
                         for sk in skins]) for p in (0.0, 45.0, -45.0, 90.0)}
@@ -162,11 +162,11 @@ def test_replace_with_editable_skins_matches_the_engine_evaluation(which, reques
     assert new_values["p0"] == pytest.approx(100 * (root[0.0] + tip[0.0]) / mean, abs=0.01)
     assert new_values["p45"] == pytest.approx(
         100 * (root[45.0] + tip[45.0] + root[-45.0] + tip[-45.0]) / mean, abs=0.01)
-    for k in D.ANGLE_KEYS:
+    for k in fields.ANGLE_KEYS:
         skin = _skins(sized)[k.split("-")[0]]
         assert new_values[k] == pytest.approx(skin[k.split("-")[1]], abs=1e-6)
     # the editable design: root / tip totals as evaluated, the skins share the layers
-    d = D.build_design(dict(values, **new_values), new_template)
+    d = builder.build_design(dict(values, **new_values), new_template)
     engine.design.from_dict(d)
     layers = _skins(d)["upper"]["layers"]
     assert all(set(ly["thickness"]) == {"root", "tip"} for ly in layers)
@@ -181,75 +181,76 @@ def test_replace_with_editable_skins_matches_the_engine_evaluation(which, reques
 
 
 def test_other_unrepresentable_skins_are_kept_too():
-    base = D.default_design()
+    base = presets.default_design()
     # +45 and -45 of different thickness
     pm = copy.deepcopy(base)
     layers = _skins(pm)["upper"]["layers"]
     plus = [ly for ly in layers if ly["phi"] == 45][0]
     plus["thickness"] = 2 * plus["thickness"]   # a constant thickness (in), doubled
-    built, _values, template = D.check_design(pm)
-    assert _skins(built)["upper"] == _skins(pm)["upper"] and "+45 and -45" in D.sized_skins(template)["reason"]
-    assert D.sized_skins(template)["angles_editable"]
-    v, _t, notes = D.replace_sized_skins(template)
+    built, _values, template = files.check_design(pm)
+    assert _skins(built)["upper"] == _skins(pm)["upper"] and "+45 and -45" in kept_skins.sized_skins(template)["reason"]
+    assert kept_skins.sized_skins(template)["angles_editable"]
+    v, _t, notes = kept_skins.replace_sized_skins(template)
     assert "+45 and -45 layers averaged" in notes
     # a layer with its own path: kept, and the angle inputs are disabled too
     steered = copy.deepcopy(base)
     _skins(steered)["upper"]["layers"][0].update({"theta0": 0, "theta1": 10})
-    built, values, template = D.check_design(steered)
+    built, values, template = files.check_design(steered)
     assert _skins(built)["upper"] == _skins(steered)["upper"]
-    assert set(D.locked_keys(template)) == set(D.SKIN_THICKNESS_KEYS + D.ANGLE_KEYS)
-    assert "own fibre path" in D.sized_skins(template)["angles_note"]
-    d = D.build_design(dict(values, **{"upper-theta0": 33}), template)   # ignored: locked
+    assert set(kept_skins.locked_keys(template)) == set(fields.SKIN_THICKNESS_KEYS + fields.ANGLE_KEYS)
+    assert "own fibre path" in kept_skins.sized_skins(template)["angles_note"]
+    d = builder.build_design(dict(values, **{"upper-theta0": 33}), template)   # ignored: locked
     assert _skins(d)["upper"] == _skins(steered)["upper"]
     # a reference path outside the inputs' range: kept, angles disabled, no range error
     far = copy.deepcopy(pm)
     _skins(far)["upper"]["theta1"] = 85
-    built, values, template = D.check_design(far)
-    assert _skins(built)["upper"]["theta1"] == 85 and "outside" in D.sized_skins(template)["angles_note"]
-    assert D.replace_sized_skins(template)[0]["upper-theta1"] == 80   # clipped on replace
+    built, values, template = files.check_design(far)
+    assert _skins(built)["upper"]["theta1"] == 85 and "outside" in kept_skins.sized_skins(template)["angles_note"]
+    assert kept_skins.replace_sized_skins(template)[0]["upper-theta1"] == 80   # clipped on replace
 
 
 def test_bad_files_with_coefficients_still_give_a_message(sized):
     bad = copy.deepcopy(sized)
     _skins(bad)["upper"]["layers"][0]["thickness"]["coefficients"][0][0][0] = -0.1
-    with pytest.raises(D.DesignFileError, match="invalid design.*mean thickness"):
-        D.check_design(bad)
+    with pytest.raises(fields.DesignFileError, match="invalid design.*mean thickness"):
+        files.check_design(bad)
     both = copy.deepcopy(sized)
     _skins(both)["upper"]["layers"][0]["thickness"]["root"] = 0.1
-    with pytest.raises(D.DesignFileError, match="invalid design"):
-        D.check_design(both)
+    with pytest.raises(fields.DesignFileError, match="invalid design"):
+        files.check_design(both)
     far = copy.deepcopy(sized)
     far["planform"]["sweep_le_deg"] = 70
-    with pytest.raises(D.DesignFileError, match="outside the page's ranges"):
-        D.check_design(far)
-    solid = D.default_design()
+    with pytest.raises(fields.DesignFileError, match="outside the page's ranges"):
+        files.check_design(far)
+    solid = presets.default_design()
     solid["structure"] = {"kind": "solid", "solid": {
         "material": {"E": 10e6, "nu": 0.3, "density": 0.1},
         "thickness": {"coefficients": [[[0.2, 0.0], [0.0, 0.0]]]}}}
-    with pytest.raises(D.DesignFileError, match="Legendre"):
-        D.check_design(solid)
+    with pytest.raises(fields.DesignFileError, match="Legendre"):
+        files.check_design(solid)
 
 
 def test_page_callbacks_show_the_badge_and_disable_the_thickness_inputs(sized, dash_app):
     import dash
 
     import app.pages.design as page
+    from app import design_layout
 
-    values, template, _preset, message = page._initial(D.encode_design(sized), None)
-    assert message is None and D.sized_skins(template) is not None
-    text = str(page.layout(d=D.encode_design(sized)))
-    assert page.SIZED_TITLE in text and "Replace with editable skins" in text
+    values, template, _preset, message = page._initial(files.encode_design(sized), None)
+    assert message is None and kept_skins.sized_skins(template) is not None
+    text = str(page.layout(d=files.encode_design(sized)))
+    assert design_layout.SIZED_TITLE in text and "Replace with editable skins" in text
     hidden, note, same_options, *flags = page.show_sized_skins(template)
     assert hidden is False and same_options[0]["disabled"] is True
     n = len(page.LOCKABLE_KEYS)
     slider_flags, input_flags = dict(zip(page.LOCKABLE_KEYS, flags[:n])), dict(zip(page.LOCKABLE_KEYS, flags[n:]))
     assert slider_flags == input_flags
-    assert all(slider_flags[k] for k in D.SKIN_THICKNESS_KEYS)
-    assert not any(slider_flags[k] for k in D.ANGLE_KEYS)
+    assert all(slider_flags[k] for k in fields.SKIN_THICKNESS_KEYS)
+    assert not any(slider_flags[k] for k in fields.ANGLE_KEYS)
     assert "Legendre" in str(note)
     out = page.replace_sized_skins(1, template)
     new_template, message = out[0], out[-3]
-    assert D.sized_skins(new_template) is None and "mid-chord" in str(message)
+    assert kept_skins.sized_skins(new_template) is None and "mid-chord" in str(message)
     hidden, *_ = page.show_sized_skins(new_template)
     assert hidden is True
     with pytest.raises(dash.exceptions.PreventUpdate):
@@ -271,7 +272,7 @@ def test_design_page_opens_a_sized_design_link(dash_duo, dash_app, sized):
 
     w_skins = engine.run(sized)["weight"]["skins"]
     dash_duo.start_server(dash_app)
-    dash_duo.wait_for_page(url=f"{dash_duo.server_url}/design?d={D.encode_design(sized)}", timeout=20)
+    dash_duo.wait_for_page(url=f"{dash_duo.server_url}/design?d={files.encode_design(sized)}", timeout=20)
     until(lambda: dash_duo.find_elements("#design-sized-skins")
           and dash_duo.find_element("#design-sized-skins").is_displayed(), timeout=20,
           msg="no sized-skins badge")
@@ -294,7 +295,7 @@ def test_design_page_opens_a_sized_design_link(dash_duo, dash_app, sized):
     assert not dash_duo.find_element("#design-error").is_displayed()
     _wait_idle(dash_duo)
     url = _value(dash_duo, "#design-share-url")
-    assert _skins(D.decode_design(url.split("?d=")[1])) == _skins(sized)
+    assert _skins(files.decode_design(url.split("?d=")[1])) == _skins(sized)
     card = dash_duo.find_element("#design-sized-skins")
     dash_duo.driver.execute_script("arguments[0].scrollIntoView({block: 'start'})", card)
     dash_duo.driver.save_screenshot("/tmp/steerwing-design-sized-skins.png")
@@ -316,12 +317,12 @@ def test_design_page_opens_a_sized_design_link(dash_duo, dash_app, sized):
     assert not dash_duo.find_element("#design-p0-input").is_enabled()
     _wait_idle(dash_duo)
     url = _value(dash_duo, "#design-share-url")
-    shared = D.decode_design(url.split("?d=")[1])
+    shared = files.decode_design(url.split("?d=")[1])
     assert shared["planform"]["semispan"] == 241 and _skins(shared) == _skins(sized)
 
     # "Replace with editable skins": the badge goes, the inputs come back with the
     # engine's mid-chord root and tip thicknesses
-    expected, _t, _n = D.replace_sized_skins(D.check_design(sized)[2])
+    expected, _t, _n = kept_skins.replace_sized_skins(files.check_design(sized)[2])
     button = dash_duo.find_element("#design-sized-replace")
     dash_duo.driver.execute_script("arguments[0].scrollIntoView({block: 'center'})", button)
     button.click()
@@ -332,7 +333,7 @@ def test_design_page_opens_a_sized_design_link(dash_duo, dash_app, sized):
     assert float(_value(dash_duo, "#design-t-tip-input")) == pytest.approx(expected["t-tip"], abs=1e-9)
     until(lambda: "root/tip" not in url and _value(dash_duo, "#design-share-url") != url, timeout=40)
     _wait_idle(dash_duo)
-    editable = D.decode_design(_value(dash_duo, "#design-share-url").split("?d=")[1])
+    editable = files.decode_design(_value(dash_duo, "#design-share-url").split("?d=")[1])
     assert all("root" in ly["thickness"] for ly in _skins(editable)["upper"]["layers"])
     assert editable["planform"]["semispan"] == 241
     assert not dash_duo.find_element("#design-error").is_displayed()

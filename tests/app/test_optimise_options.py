@@ -165,7 +165,7 @@ def test_result_panel_shows_aero_cases_and_buckling(dash_app):
 
 @pytest.mark.browser
 def test_elastic_sizing_shows_the_trim_angles(dash_duo, dash_app):
-    import app.designs as D
+    from app.designs import files
     from engine import design as spec
     from engine.aeroelastic.loop import StaticAeroelastic
     from engine.design.flight import flight_condition
@@ -210,7 +210,7 @@ def test_elastic_sizing_shows_the_trim_angles(dash_duo, dash_app):
 
     # the sized wing, trimmed at 2.5 g by the iterative aeroelastic loop
     href = dash_duo.find_element("#opt-apply").get_attribute("href")
-    sized = spec.from_dict(D.decode_design(href.split("d=", 1)[1]))
+    sized = spec.from_dict(files.decode_design(href.split("d=", 1)[1]))
     fl = flight_condition(sized.flight)
     assert fl.load_factor == 2.5
     loop = StaticAeroelastic(build_model(sized), planform_of(sized), fl).iterate(tol=1e-10,

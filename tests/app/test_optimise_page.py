@@ -53,8 +53,8 @@ def test_inputs_are_checked(dash_app):
 
 
 def test_history_csv_and_apply_link(dash_app):
-    import app.designs as D
     import app.pages.optimise as opt
+    from app.designs import files
 
     rows = [opt.history_row({"iteration": 1, "weight": 10.0, "max_constraint": {"strain": -0.5},
                              "time_s": 0.1})]
@@ -63,7 +63,7 @@ def test_history_csv_and_apply_link(dash_app):
     assert text.splitlines()[1].startswith("1,10.0,-0.5")
     design = {"kind": "wing", "name": "x"}
     href = opt.apply_href(design)
-    assert href.startswith("/design?d=") and D.decode_design(href.split("d=", 1)[1]) == design
+    assert href.startswith("/design?d=") and files.decode_design(href.split("d=", 1)[1]) == design
 
 
 def test_a_failed_result_says_so(dash_app):
@@ -156,8 +156,8 @@ def test_optimise_page_runs_and_cancels(dash_duo, dash_app):
     assert abs(upper + lower - w) < 0.02 and abs(upper - lower) < 0.01  # linked skins
     href = dash_duo.find_element("#opt-apply").get_attribute("href")
     assert "/design?d=" in href
-    import app.designs as D
-    sized = D.decode_design(href.split("d=", 1)[1])
+    from app.designs import files
+    sized = files.decode_design(href.split("d=", 1)[1])
     assert sized["kind"] == "wing" and sized["order"] == 5
     assert len(sized["structure"]["skins"]["upper"]["layers"]) == 4  # 0/+45/-45/90 of one layer
     # the history and the sized design download into the browser's folder

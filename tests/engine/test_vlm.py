@@ -56,7 +56,8 @@ import pytest
 from scipy.integrate import quad
 
 from engine.aero import vlm as vlm_mod
-from engine.aero.vlm import VortexLattice, horseshoe_velocity
+from engine.aero.influence import horseshoe_velocity
+from engine.aero.vlm import VortexLattice
 from engine.geometry.airfoil import NACA4
 from engine.geometry.planform import Planform, Segment, business_jet
 

@@ -1,0 +1,395 @@
+"""The Design page's layout: the element ids, the controls (a slider with a typed entry
+beside it, kept in step in the browser by :func:`sync_js`; plain numeric, text and
+radio inputs), the cards, the input form (:func:`form`) and the results column with its
+graph cards and stats (:func:`results`).  Dash components only: the callbacks are in
+:mod:`app.pages.design`, the views they fill from a result in :mod:`app.design_views`.
+
+The inputs show the units and bounds of :data:`app.designs.fields.FIELDS` (lengths in
+in, angles in deg, ply shares in %, the flight condition's altitude in ft, density in
+slug/ft³, weight in lb); the member caps and webs are in in.
+
+Stable element ids (tests and docs rely on them): ``design-semispan``,
+``design-semispan-input``, ``design-sweep``, ``design-sweep-input``, ``design-nspars``,
+``design-nribs``, ``design-preset``, ``design-order``, ``design-error``,
+``design-planform-fig``, ``design-mode-fig``, ``design-mode-select``,
+``design-weight-fig``, ``design-static-fig``, ``design-modes-table``, ``design-save``,
+``design-upload``, ``design-share-url``, ``design-status``, ``design-mach``,
+``design-aeroelastic``, ``design-lift-fig``, ``design-margin-fig``, ``design-margin-case``,
+``design-margin-layer``, ``design-buckling-fig``, ``design-buckling-skin``,
+``design-weight-total``, ``design-weight-skins``, ``design-sized-skins``,
+``design-sized-title``, ``design-sized-summary``, ``design-sized-replace``; every input is
+``design-<key>`` (its slider) and ``design-<key>-input`` (the typed entry) for the keys
+of :data:`app.designs.fields.FIELDS`.
+"""
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from dash import dcc, html
+
+from app import figures
+from app.designs import fields, kept_skins, presets
+from app.wing_figures import style
+
+# --------------------------------------------------------------------------- ids
+
+#: the element whose ``value`` carries each input (the typed entry for slider fields)
+VALUE_IDS: dict[str, str] = {f.key: f.input_id for f in fields.FIELDS}
+VALUE_IDS.update({k: f"design-{k}" for k in fields.TEXT_KEYS + fields.TOGGLE_KEYS + fields.CHOICE_KEYS})
+
+GRAPHS = {  # graph id -> (card title, file name of the exported image)
+    "design-planform-fig": ("Planform, spars, ribs and tow paths", "planform"),
+    "design-mode-fig": ("Mode shapes", "mode"),
+    "design-weight-fig": ("Weight breakdown", "weight"),
+    "design-static-fig": ("Static deflection", "static-deflection"),
+    "design-lift-fig": ("Lift distribution (rigid and elastic)", "lift-distribution"),
+    "design-margin-fig": ("Strain margins", "strain-margin"),
+    "design-buckling-fig": ("Panel buckling margins", "buckling-margin"),
+}
+MODES_HEAD = ["Mode", "f (Hz)", "Shape"]
+
+
+# ------------------------------------------------------------------- layout helpers
+
+def _fmt_bound(v: float) -> str:
+    return f"{v:g}"
+
+
+def _clamp(f: fields.Field, v: Any) -> float:
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        return f.lo
+    return min(max(v, f.lo), f.hi) if math.isfinite(v) else f.lo
+
+
+def _label(text, unit: str = "", *, for_id: str | None = None, id_: str | None = None):
+    kw = {"htmlFor": for_id} if for_id else {}
+    return html.Label(className="field-label", **kw, children=[
+        html.Span(text, id=id_) if id_ else text, html.Span(unit, className="unit")])
+
+
+def _num(id_: str, value, f: fields.Field, **kw) -> dcc.Input:
+    return dcc.Input(id=id_, type="number", value=value, min=f.lo, max=f.hi, step="any",
+                     debounce=True, className="num-input", **kw)
+
+
+def _slider_field(key: str, values: dict, *, label_id: str | None = None,
+                  disabled: bool = False) -> html.Div:
+    f = fields.FIELD[key]
+    return html.Div(className="field", children=[
+        _label(f.label, f.unit, for_id=f.input_id, id_=label_id),
+        html.Div(className="slider-row", children=[
+            dcc.Slider(id=f.slider_id, min=f.lo, max=f.hi, step=f.step,
+                       value=_clamp(f, values.get(key)), updatemode="mouseup",
+                       allow_direct_input=False, className="design-slider",
+                       marks={f.lo: _fmt_bound(f.lo), f.hi: _fmt_bound(f.hi)},
+                       disabled=disabled),
+            _num(f.input_id, values.get(key), f, disabled=disabled),
+        ]),
+    ])
+
+
+def sync_js(f: fields.Field, positions: bool) -> str:
+    """The slider and its typed entry show one value (a typed value outside the slider's
+    range leaves the slider alone: the builder reports it).  For the member counts a
+    position list of another length is cleared (back to even spacing)."""
+    clear = """
+        let pos = nu;
+        if (v !== null && v !== undefined && typeof p === 'string' && p.trim()) {
+            const n = p.split(/[\\s,;]+/).filter(s => s.length).length;
+            if (n !== Number(v)) { pos = ''; }
+        }""" if positions else ""
+    ret_typed = "[inRange(v) ? v : nu, nu" + (", pos]" if positions else "]")
+    ret_slider = "[nu, v" + (", pos]" if positions else "]")
+    args = "s, i, p" if positions else "s, i"
+    return f"""
+    function({args}) {{
+        const nu = window.dash_clientside.no_update;
+        const trig = (window.dash_clientside.callback_context.triggered || []).map(t => t.prop_id);
+        const typed = trig.some(t => t.startsWith('{f.input_id}.'));
+        const v = typed ? i : s;
+        const inRange = x => typeof x === 'number' && isFinite(x) && x >= {f.lo} && x <= {f.hi};
+        {clear}
+        return typed ? {ret_typed} : {ret_slider};
+    }}"""
+
+
+SIZED_TITLE = "Sized skins from the design file / optimiser — thickness controls disabled"
+
+
+LOWER_SAME_LABEL = "Lower skin = upper skin"
+
+
+def lower_same_options(locked: bool) -> list[dict]:
+    return [{"label": LOWER_SAME_LABEL, "value": "same", "disabled": locked}]
+
+
+def sized_skins_note(template: dict | None) -> list:
+    """The text of the kept-skins badge: the skins, why the inputs cannot show them and
+    whether the fibre angles stay editable."""
+    kept = kept_skins.sized_skins(template)
+    if kept is None:
+        return []
+    if kept.get("angles_editable"):
+        angles = ("The fibre angles θ0, θ1 stay editable: they set the kept skins' reference "
+                  "paths. The thickness and ply inputs show the nearest editable skins (unused).")
+    else:
+        angles = (f"The fibre angles are disabled too ({kept.get('angles_note')}). The thickness "
+                  "and ply inputs show the nearest editable skins (unused).")
+    return [html.Div(kept.get("summary") or "", id="design-sized-summary", className="sized-summary"),
+            html.Div(f"Not editable here: {kept.get('reason')}", className="sized-reason"),
+            html.Div(angles, className="sized-angles")]
+
+
+def _sized_block(template: dict | None) -> html.Div:
+    """The kept-skins badge of the skin card, with "Replace with editable skins"."""
+    kept = kept_skins.sized_skins(template)
+    return html.Div(id="design-sized-skins", hidden=kept is None, children=html.Div(
+        className="warning-badge sized-badge", role="status", children=[
+            html.Span("sized skins", className="badge-label"),
+            html.Div(className="sized-body", children=[
+                html.Strong(SIZED_TITLE, id="design-sized-title"),
+                html.Div(id="design-sized-note", children=sized_skins_note(template)),
+                html.Button("Replace with editable skins", id="design-sized-replace", n_clicks=0,
+                            className="button button-small", style={"marginTop": "0.4rem"},
+                            title=("Root and tip thicknesses: each layer's thickness at mid-chord "
+                                   "of the root and the tip (the engine's Legendre evaluation); "
+                                   "ply shares of their span mean")),
+            ]),
+        ]))
+
+
+def _plain_field(key: str, values: dict, label: str | None = None) -> html.Div:
+    f = fields.FIELD[key]
+    return html.Div(className="field", children=[
+        _label(label or f.label, f.unit, for_id=f.input_id),
+        _num(f.input_id, values.get(key), f),
+    ])
+
+
+def _text_field(key: str, values: dict, label: str, unit: str = "", **kw) -> html.Div:
+    return html.Div(className="field", children=[
+        _label(label, unit, for_id=f"design-{key}"),
+        dcc.Input(id=f"design-{key}", type="text", value=values.get(key) or "", debounce=True,
+                  className="text-input", **kw),
+    ])
+
+
+def _card(title, *children, class_name: str = "", head_extra=None, title_id: str | None = None,
+          **kw) -> html.Section:
+    head = html.Div(className="card-title card-head", children=[
+        html.Span(title, **({"id": title_id} if title_id else {})),
+        *([head_extra] if head_extra is not None else [])])
+    return html.Section(className=f"card {class_name}".strip(), **kw, children=[head, *children])
+
+
+def _graph_card(graph_id: str, *above, below=None, class_name: str = "") -> html.Section:
+    title, filename = GRAPHS[graph_id]
+    png = html.Button("PNG", id=f"{graph_id}-png", n_clicks=0, title="Download as PNG",
+                      className="button button-small fig-png")
+    return _card(title, *above,
+                 dcc.Graph(id=graph_id, figure=figures.empty_figure("Solving…"),
+                           config=style.graph_config(filename), className=f"design-graph {graph_id}"),
+                 *([below] if below is not None else []),
+                 class_name=f"figure-card {class_name}".strip(), head_extra=png)
+
+
+def _placeholder(title: str, text: str, id_: str) -> html.Section:
+    return _card(title, html.Div(text, className="placeholder-body"), class_name="placeholder-card",
+                 id=id_)
+
+
+def stat(label: str, value, detail="", id_: str | None = None) -> html.Div:
+    kw = {"id": id_} if id_ else {}
+    return html.Div(className="stat", children=[
+        html.Div(label, className="stat-label"),
+        html.Div(value, className="stat-value", **kw),
+        html.Div(detail, className="stat-detail"),
+    ])
+
+
+def form(values: dict, template: dict, preset: str | None) -> html.Div:
+    locked = set(kept_skins.locked_keys(template))
+
+    def slider(key, **kw):
+        return _slider_field(key, values, disabled=key in locked, **kw)
+
+    options = [{"label": name if reason is None else f"{name} (not editable here)",
+                "value": name, "disabled": reason is not None, "title": reason or name}
+               for name, reason in presets.preset_options()]
+    return html.Div(className="form", children=[
+        _card("Design",
+              _text_field("name", values, "Name"),
+              html.Div(className="field", children=[
+                  _label("Preset", for_id="design-preset"),
+                  dcc.Dropdown(id="design-preset", options=options,
+                               value=preset if preset in {o["value"] for o in options} else None,
+                               clearable=False,
+                               searchable=False, placeholder="Load a preset…"),
+              ]),
+              html.Div(className="file-actions", children=[
+                  html.Button("Save design (JSON)", id="design-save", n_clicks=0,
+                              className="button button-small"),
+                  dcc.Upload(id="design-upload", accept=".json,application/json", multiple=False,
+                             className="upload", children=html.Button(
+                                 "Load design file…", className="button button-small",
+                                 id="design-upload-button")),
+                  dcc.Download(id="design-download"),
+              ]),
+              html.Div(className="field share", children=[
+                  _label("Shareable link", for_id="design-share-url"),
+                  html.Div(className="share-row", children=[
+                      dcc.Input(id="design-share-url", type="text", readOnly=True, value="",
+                                className="text-input share-input"),
+                      dcc.Clipboard(target_id="design-share-url", title="Copy the link",
+                                    className="clipboard"),
+                  ]),
+              ]),
+              html.P(id="design-kind-note", className="hint")),
+        _card("Planform",
+              *[_slider_field(k, values) for k in ("semispan", "chord", "taper", "sweep",
+                                                   "tc-root", "tc-tip")],
+              html.Div(className="field-grid", children=[
+                  _text_field("airfoil-root", values, "Root section", "NACA", maxLength=8),
+                  _text_field("airfoil-tip", values, "Tip section", "NACA", maxLength=8),
+              ]),
+              html.P(className="hint", children=(
+                  "NACA 4-digit code (its camber); the t/c above sets the thickness. "
+                  "\"box\" for a constant-depth box section.")),
+              html.P(id="design-airfoil-note", className="hint hint-strong")),
+        _card("Substructure",
+              html.Div(id="design-members-block", children=[
+                  _slider_field("nspars", values),
+                  _text_field("spar-positions", values, "Spar positions", "chord fractions",
+                              placeholder="evenly spaced"),
+                  _slider_field("nribs", values),
+                  _text_field("rib-positions", values, "Rib positions", "span fractions",
+                              placeholder="evenly spaced, root to tip"),
+                  html.Div(className="member-grid", children=[
+                      html.Span(""), html.Span("cap width", className="unit"),
+                      html.Span("cap thick.", className="unit"), html.Span("web thick.", className="unit"),
+                      html.Span("Spars (in)", className="member-name"),
+                      *[_num(VALUE_IDS[k], values.get(k), fields.FIELD[k])
+                        for k in ("spar-cap-width", "spar-cap-thickness", "spar-web-thickness")],
+                      html.Span("Ribs (in)", className="member-name"),
+                      *[_num(VALUE_IDS[k], values.get(k), fields.FIELD[k])
+                        for k in ("rib-cap-width", "rib-cap-thickness", "rib-web-thickness")],
+                  ]),
+              ]),
+              html.P(id="design-members-note", className="hint", hidden=True)),
+        _card("Skin laminate",
+              _sized_block(template),
+              html.Div(id="design-skins-block", children=[
+                  html.P(className="hint", children=(
+                      "Reference tow path θ(y) = θ0 + (θ1 − θ0) y/s, from +y towards the "
+                      "leading edge; layers at 0, +45, −45 and 90° from it.")),
+                  slider("upper-theta0"),
+                  slider("upper-theta1"),
+                  dcc.Checklist(id="design-lower-same", className="checklist",
+                                options=lower_same_options(bool(locked)),
+                                value=values.get("lower-same") or []),
+                  html.Div(id="design-lower-block", children=[
+                      slider("lower-theta0"),
+                      slider("lower-theta1"),
+                  ]),
+                  slider("p0"),
+                  slider("p45"),
+                  html.Div(className="field p90", children=[
+                      _label("90° plies (the rest of 100 %)", "%"),
+                      html.Div(id="design-p90", className="computed"),
+                  ]),
+              ]),
+              slider("t-root", label_id="design-t-root-label"),
+              slider("t-tip", label_id="design-t-tip-label"),
+              title_id="design-skins-title"),
+        _card("Analysis",
+              _slider_field("order", values),
+              _plain_field("nmodes", values, "Number of modes")),
+        _flight_card(values),
+    ])
+
+
+def _radio(key: str, values: dict, options: list[tuple[str, str]]) -> dcc.RadioItems:
+    return dcc.RadioItems(id=f"design-{key}", inline=True, className="radio-row",
+                          options=[{"label": lab, "value": v} for v, lab in options],
+                          value=values.get(key) or options[0][0])
+
+
+def _flight_card(values: dict) -> html.Section:
+    """The flight condition of the static aeroelastic analysis (the engine's ``flight``)."""
+    return _card(
+        "Flight condition",
+        dcc.Checklist(id="design-aeroelastic", className="checklist",
+                      options=[{"label": "Aeroelastic (lift, trim and aero-load margins)",
+                                "value": "on"}],
+                      value=values.get("aeroelastic") or []),
+        html.Div(id="design-flight-block", className="flight-block", children=[
+            _plain_field("mach", values),
+            _radio("atmosphere", values, [("altitude", "Altitude"), ("density", "Density")]),
+            html.Div(id="design-altitude-field", children=_plain_field("altitude", values)),
+            html.Div(id="design-density-field", children=_plain_field("density", values)),
+            _radio("flight-mode", values, [("trim", "Trim (n, W)"), ("alpha", "Fixed α")]),
+            html.Div(id="design-trim-fields", className="field-grid", children=[
+                _plain_field("load-factor", values), _plain_field("weight", values)]),
+            html.Div(id="design-alpha-field", children=_plain_field("alpha", values)),
+            html.P(className="hint", children=(
+                "Vortex lattice (Prandtl–Glauert) coupled to the Ritz wing. Trim finds α so "
+                "the half wing carries n·W/2. Off: no flight analysis (faster).")),
+        ]))
+
+
+def results(message: str | None = None) -> html.Div:
+    return html.Div(className="results", children=[
+        html.Div(id="design-load-message", role="status",
+                 className="alert load-alert" if message else "notice", hidden=not message,
+                 children=[html.Strong("Shared link: "), html.Span(message)] if message else None),
+        html.Div(id="design-error", className="alert", role="alert", hidden=True),
+        html.Div(id="design-status", className="summary", children=[
+            stat("Degrees of freedom", "…", "", "design-dof"),
+            stat("Solve time", "…", "", "design-time"),
+        ]),
+        _graph_card("design-planform-fig", class_name="planform-card"),
+        html.Div(className="two-col", children=[
+            _graph_card("design-mode-fig", html.Div(className="mode-picker-row", children=[
+                html.Span("Mode", className="mode-picker-label"),
+                dcc.RadioItems(id="design-mode-select", options=[], value=0, inline=True,
+                               className="mode-picker")])),
+            _card("Natural frequencies", html.Div(id="design-modes-wrap", children=html.Table(
+                id="design-modes-table-empty", className="results-table", children=[
+                    html.Thead(html.Tr([html.Th(h) for h in MODES_HEAD])),
+                    html.Tbody(html.Tr(html.Td("Solving…", colSpan=3, className="empty")))])),
+                  html.P(className="hint", children=(
+                      "Shapes are named from each mode's share of spanwise bending, twist, "
+                      "chordwise bending and in-plane motion (the engine's labels)."))),
+        ]),
+        html.Div(className="two-col", children=[
+            _graph_card("design-weight-fig"),
+            _graph_card("design-static-fig", html.Div(className="mode-picker-row", children=[
+                html.Span("Load case", className="mode-picker-label"),
+                dcc.RadioItems(id="design-static-case", options=[], value=0, inline=True,
+                               className="mode-picker case-picker")]),
+                below=html.Div(id="design-tip", className="summary tip-summary")),
+        ]),
+        _graph_card("design-lift-fig", class_name="lift-card",
+                    below=html.Div(id="design-lift-caption", className="lift-caption")),
+        html.Div(className="margin-case-row", children=[
+            html.Span("Margins for load case", className="mode-picker-label"),
+            dcc.Dropdown(id="design-margin-case", options=[], value=None, clearable=False,
+                         searchable=False, className="margin-case"),
+            html.Span("margin = allowable / actual − 1; below zero fails", className="hint"),
+        ]),
+        html.Div(className="two-col", children=[
+            _graph_card("design-margin-fig", html.Div(className="mode-picker-row", children=[
+                html.Span("Skin layer", className="mode-picker-label"),
+                dcc.Dropdown(id="design-margin-layer", options=[], value=None, clearable=False,
+                             searchable=False, className="margin-layer")])),
+            _graph_card("design-buckling-fig", html.Div(className="mode-picker-row", children=[
+                html.Span("Skin", className="mode-picker-label"),
+                dcc.RadioItems(id="design-buckling-skin", inline=True, value="upper",
+                               className="radio-row", options=[
+                                   {"label": "upper", "value": "upper"},
+                                   {"label": "lower", "value": "lower"}])])),
+        ]),
+    ])

@@ -1,0 +1,120 @@
+"""What the Design page's callbacks show from an engine result: the status stats
+(degrees of freedom, solve time in s, weight in lb, first frequency in Hz), the natural
+frequencies table (Hz, the engine's mode labels), the lift caption (CL, angles of attack
+and tip twist in deg, tip deflection in in) and the margin case options; the error
+box the page shows for a bad input or design; and the formatting they share
+(:func:`fmt`: a number to significant digits, "–" if missing; :func:`sentence`).
+"""
+from __future__ import annotations
+
+import math
+
+from dash import html
+
+from app.design_layout import MODES_HEAD, stat
+from app.wing_figures import lift
+
+N_MODES_TABLE = 20
+
+
+def fmt(v, digits: int = 4) -> str:
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        return "–"
+    return f"{v:.{digits}g}" if math.isfinite(v) else "–"
+
+
+def modes_table(result: dict) -> html.Table:
+    modes = result.get("modes") or {}
+    freqs = list(modes.get("frequencies_hz") or [])[:N_MODES_TABLE]
+    labels = list(modes.get("labels") or [])
+    if not freqs:
+        return html.Table(id="design-modes-table", className="results-table", children=[
+            html.Thead(html.Tr([html.Th(h) for h in MODES_HEAD])),
+            html.Tbody(html.Tr(html.Td("Vibration modes not requested", colSpan=3,
+                                       className="empty")))])
+    rows = [html.Tr([html.Td(str(i + 1)), html.Td(fmt(f, 5), className="num freq"),
+                     html.Td(labels[i] if i < len(labels) else "", className="label")])
+            for i, f in enumerate(freqs)]
+    return html.Table(id="design-modes-table", className="results-table modes-table", children=[
+        html.Thead(html.Tr([html.Th(h) for h in MODES_HEAD])), html.Tbody(rows)])
+
+
+def status(result: dict, from_cache: bool, design: dict) -> list:
+    t = result.get("timings_s") or {}
+    parts = [f"{k} {fmt(t[k], 2)} s" for k in ("assembly", "modes", "static", "lattice",
+                                               "aeroelastic") if k in t]
+    modes = result.get("modes") or {}
+    freqs, labels = modes.get("frequencies_hz") or [], modes.get("labels") or []
+    w = (result.get("weight") or {}).get("total")
+    segs = result.get("segments", 1)
+    stats = [
+        stat("Degrees of freedom", f"{result.get('dof', '–')}",
+              f"Ritz order {design.get('order')}, {segs} segment{'s' if segs != 1 else ''}",
+              "design-dof"),
+        stat("Solve time", f"{fmt(t.get('total'), 3)} s",
+              ("from cache · " if from_cache else "") + ", ".join(parts), "design-time"),
+    ]
+    if w is not None:
+        stats.append(stat("Weight (half wing)", f"{fmt(w, 5)} lb", "skins, spars, ribs, core",
+                           "design-weight-total"))
+    w_skins = (result.get("weight") or {}).get("skins")
+    if w_skins:
+        stats.append(stat("Skin weight", f"{fmt(w_skins, 5)} lb", "upper and lower skins",
+                           "design-weight-skins"))
+    if freqs:
+        stats.append(stat("First mode", f"{fmt(freqs[0], 5)} Hz", labels[0] if labels else "",
+                           "design-f1"))
+    return stats
+
+
+def lift_caption(result: dict) -> list:
+    """The caption under the lift figure: CL, alpha rigid vs elastic, tip deflection and
+    twist, iterations, the engine's warning as a badge."""
+    s = lift.lift_summary(result)
+    if s is None:
+        return [html.Span("No flight analysis: tick “Aeroelastic” under Flight condition.",
+                          className="hint")]
+    conv = "converged" if s["converged"] else "not converged"
+    items = [
+        stat("CL (elastic)", fmt(s["CL"]), f"rigid {fmt(s['CL_rigid'])}", "design-lift-cl"),
+        stat("α rigid → elastic", f"{fmt(s['alpha_rigid'], 3)}° → {fmt(s['alpha_elastic'], 3)}°",
+              "angle of attack", "design-lift-alpha"),
+        stat("Tip deflection", f"{fmt(s['tip_deflection'])} in", "mean of tip LE and TE",
+              "design-lift-tipw"),
+        stat("Tip twist", f"{fmt(s['tip_twist_deg'], 3)}°", "nose up positive", "design-lift-twist"),
+        stat("Iterations", f"{s['iterations'] if s['iterations'] is not None else '–'}", conv,
+              "design-lift-iterations"),
+    ]
+    badges = [html.Div(className="warning-badge", role="status", children=[
+        html.Span("⚠ warning", className="badge-label"), html.Span(w)]) for w in s["warnings"]]
+    if not s["converged"]:
+        badges.append(html.Div(className="warning-badge", children=[
+            html.Span("⚠ warning", className="badge-label"),
+            html.Span("the aeroelastic loop did not converge")]))
+    return [html.Div(className="summary lift-summary", children=items),
+            *([html.Div(id="design-lift-warning", children=badges)] if badges else [])]
+
+
+def margin_case_options(result: dict) -> list[dict]:
+    """{name, label} of each margin case (the label carries its lowest margin)."""
+    out = []
+    for c in ((result.get("margins") or {}).get("cases")) or []:
+        ms = [(c.get(k) or {}).get("min_margin") for k in ("strain", "buckling")]
+        ms = [float(m) for m in ms if m is not None]
+        label = c.get("name", "case")
+        if ms:
+            label += f" (min {min(ms):+.2f})"
+        out.append({"name": c.get("name", "case"), "label": label})
+    return out
+
+
+def sentence(message: str) -> str:
+    message = str(message).strip()
+    return message if message.endswith((".", "!", "?")) else message + "."
+
+
+def error_box(title: str, message: str) -> list:
+    return [html.Strong(title), html.Span(sentence(message)),
+            html.Span(" The figures show the last valid design.", className="alert-note")]

@@ -1,0 +1,68 @@
+"""A vibration mode of the wing in 3D: the mode shape w / max|w| over the planform
+(x, y in in), z exaggerated, its frequency (Hz) and the engine's label in the title."""
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+import plotly.graph_objects as go
+
+from app.figures import MUTED, empty_figure
+from app.wing_figures.result_grid import outline_from_grid, segment_arrays
+from app.wing_figures.style import MODE_SCALE, layout
+
+__all__ = ["mode_figure"]
+
+
+def mode_figure(result: Mapping, index: int = 0) -> go.Figure:
+    """Mode ``index`` (0-based) in 3D: w / max|w| over the planform, z exaggerated."""
+    modes = result.get("modes") or {}
+    shapes, freqs = modes.get("shapes") or [], modes.get("frequencies_hz") or []
+    labels = modes.get("labels") or []
+    if not shapes:
+        return empty_figure("Vibration modes not requested")
+    index = min(max(int(index or 0), 0), len(shapes) - 1)
+    segs = segment_arrays(result.get("grid") or {}, shapes[index])
+    if not segs:
+        return empty_figure("No mode shape on the result grid")
+    allx = np.concatenate([X.ravel() for X, _, _ in segs])
+    ally = np.concatenate([Y.ravel() for _, Y, _ in segs])
+    span_x, span_y = float(np.ptp(allx)) or 1.0, float(np.ptp(ally)) or 1.0
+    scale = 0.18 * max(span_x, span_y)  # |w| = 1 drawn as 18 % of the planform size
+    fig = go.Figure()
+    for k, (X, Y, W) in enumerate(segs):
+        text = np.vectorize(lambda w: f"{w:+.3f}")(W)
+        fig.add_trace(go.Surface(
+            x=X, y=Y, z=W * scale, surfacecolor=W, cmin=-1, cmax=1, colorscale=MODE_SCALE,
+            showscale=k == 0, text=text, name=f"segment {k + 1}",
+            colorbar=dict(title=dict(text="w / max|w|", side="right", font=dict(size=11)),
+                          thickness=14, outlinewidth=0, len=0.75),
+            contours=dict(z=dict(show=False)),
+            lighting=dict(ambient=0.75, diffuse=0.6, specular=0.05),
+            hovertemplate=("x = %{x:.1f} in<br>y = %{y:.1f} in<br>w / max|w| = %{text}"
+                           "<extra></extra>")))
+    ol = outline_from_grid(segs)
+    fig.add_trace(go.Scatter3d(x=ol[:, 0], y=ol[:, 1], z=np.zeros(len(ol)), mode="lines",
+                               line=dict(color="#9aa5b1", width=3), hoverinfo="skip",
+                               name="undeformed outline"))
+    f = freqs[index] if index < len(freqs) else float("nan")
+    label = labels[index] if index < len(labels) else ""
+    title = f"Mode {index + 1}: {f:.4g} Hz" + (f" · {label}" if label else "")
+    layout(fig, title, margin=dict(l=0, r=0, t=44, b=0))
+    zr = 1.15 * scale
+    L = max(span_x, span_y)
+    fig.update_layout(scene=dict(
+        xaxis=dict(title="x, aft (in)", backgroundcolor="white", gridcolor="#e3e8ed", nticks=5),
+        yaxis=dict(title="y, spanwise (in)", backgroundcolor="white", gridcolor="#e3e8ed", nticks=5),
+        zaxis=dict(title="w (scaled)", range=[-zr, zr], showticklabels=False,
+                   backgroundcolor="white", gridcolor="#e3e8ed"),
+        aspectmode="manual",
+        aspectratio=dict(x=span_x / L, y=span_y / L, z=0.4),
+        # from behind the trailing edge, inboard of the root and above: the span runs
+        # to the right as in the plan views
+        camera=dict(eye=dict(x=1.3, y=-1.2, z=0.85), center=dict(x=0, y=0, z=-0.12),
+                    up=dict(x=0, y=0, z=1)),
+    ), annotations=[dict(text=f"w drawn ×{scale:.3g} in per unit of w / max|w|", x=0, y=0,
+                         xref="paper", yref="paper", xanchor="left", yanchor="bottom",
+                         showarrow=False, font=dict(size=11, color=MUTED))])
+    return fig

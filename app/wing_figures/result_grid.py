@@ -1,0 +1,85 @@
+"""Fields on the engine's result grid, for the plan views and the 3D mode.
+
+The result's ``grid`` holds per planform segment the arrays ``x`` (aft, in) and ``y``
+(spanwise, in) of the points at which fields (mode shapes, deflection w in in, margins)
+are given: :func:`segment_arrays` pairs them with a field, :func:`outline_from_grid`
+traces the planform outline along the grid's boundary and :func:`resample_segments`
+resamples a field onto one Cartesian plan-view grid (:data:`RESAMPLE` points along y
+and x), NaN outside the planform.
+"""
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+
+__all__ = ["RESAMPLE", "segment_arrays", "outline_from_grid", "resample_segments"]
+
+#: plan-view resampling of fields (points along y and x)
+RESAMPLE = (133, 81)
+
+
+def segment_arrays(grid: Mapping, field) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    xs, ys = grid.get("x") or [], grid.get("y") or []
+    out = []
+    for X, Y, W in zip(xs, ys, field or []):
+        X, Y, W = (np.asarray(a, float) for a in (X, Y, W))
+        if X.shape == Y.shape == W.shape and X.ndim == 2:
+            out.append((X, Y, W))
+    return out
+
+
+def outline_from_grid(segs) -> np.ndarray:
+    """The planform outline (x, y) traced along the result grid's boundary."""
+    pts_le = np.concatenate([np.column_stack([X[:, 0], Y[:, 0]]) for X, Y, _ in segs])
+    pts_te = np.concatenate([np.column_stack([X[:, -1], Y[:, -1]]) for X, Y, _ in segs])
+    return np.vstack([pts_le, pts_te[::-1], pts_le[:1]])
+
+
+def _mapped_interp(X, Y, W, gx, gy):
+    """Bilinear interpolation in the grid's own (chord fraction, row) coordinates, for
+    grids whose rows are stations of constant y with x increasing along them (the
+    engine's wing grid); NaN outside.  None if the grid is not of that form."""
+    yr = Y[:, 0]
+    tol = 1e-9 * max(1.0, float(np.ptp(Y)), float(np.ptp(X)))
+    if (np.ptp(Y, axis=1).max() > tol or np.any(np.diff(yr) <= 0)
+            or np.any(np.diff(X, axis=1) <= 0)):
+        return None
+    width = X[:, -1] - X[:, 0]
+    S = (X - X[:, :1]) / width[:, None]
+    if np.ptp(S, axis=0).max() > 1e-9:
+        return None
+    s_ax = S[0]
+    i = np.clip(np.searchsorted(yr, gy, side="right") - 1, 0, len(yr) - 2)
+    t = (gy - yr[i]) / (yr[i + 1] - yr[i])
+    xl = (1 - t) * X[i, 0] + t * X[i + 1, 0]
+    xr = (1 - t) * X[i, -1] + t * X[i + 1, -1]
+    s = (gx - xl) / (xr - xl)
+    j = np.clip(np.searchsorted(s_ax, s, side="right") - 1, 0, len(s_ax) - 2)
+    u = (s - s_ax[j]) / (s_ax[j + 1] - s_ax[j])
+    w = ((1 - t) * ((1 - u) * W[i, j] + u * W[i, j + 1])
+         + t * ((1 - u) * W[i + 1, j] + u * W[i + 1, j + 1]))
+    eps = 1e-9
+    inside = (t >= -eps) & (t <= 1 + eps) & (s >= -eps) & (s <= 1 + eps)
+    return np.where(inside, w, np.nan)
+
+
+def resample_segments(segs, n: tuple[int, int] = RESAMPLE):
+    """A field given per segment on mapped ny × nx grids -> ``(ys, xs, Z)`` on one
+    Cartesian grid over the planform's bounding box (Z[i, j] at y = ys[i], x = xs[j]),
+    bilinear in each segment's grid coordinates, NaN outside the planform."""
+    allx = np.concatenate([X.ravel() for X, _, _ in segs])
+    ally = np.concatenate([Y.ravel() for _, Y, _ in segs])
+    ys = np.linspace(ally.min(), ally.max(), n[0])
+    xs = np.linspace(allx.min(), allx.max(), n[1])
+    gx, gy = np.meshgrid(xs, ys)
+    Z = np.full(gx.shape, np.nan)
+    for X, Y, W in segs:
+        zi = _mapped_interp(X, Y, W, gx, gy)
+        if zi is None:  # any other grid: linear on a triangulation of its points
+            from scipy.interpolate import griddata
+
+            ok = np.isfinite(X) & np.isfinite(Y) & np.isfinite(W)
+            zi = griddata((X[ok], Y[ok]), W[ok], (gx, gy), method="linear")
+        Z = np.where(np.isnan(Z), zi, Z)
+    return ys, xs, Z
