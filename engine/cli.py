@@ -5,7 +5,9 @@
     python -m engine presets [--json]
 
 JSON design in, JSON results out.  Any failure prints exactly one line on stderr,
-starting with ``error: ``, and exits with status 2 (never a traceback).
+starting with ``error: ``, and exits with status 2 (never a traceback).  Results outside
+the linear range (``warnings`` of the results) are printed on stderr as ``warning: ``
+lines; the exit status stays 0.
 """
 from __future__ import annotations
 
@@ -163,6 +165,8 @@ def _cmd_run(args) -> int:
     except Exception as e:  # noqa: BLE001
         raise _Internal(e) from e
     _emit(text, args.out)
+    for w in results.get("warnings") or []:
+        print(f"warning: {_one_line(str(w))}", file=sys.stderr)
     return EXIT_OK
 
 

@@ -38,6 +38,7 @@ import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
 from ..design.flight import Flight
+from .divergence import DivergenceError, beyond_divergence, divergence
 from .loads import lattice_for
 
 
@@ -82,11 +83,27 @@ class AeroOperators:
             return AeroCase("flight", load_factor=fl.load_factor)
         return AeroCase("flight", alpha_deg=fl.alpha_deg)
 
-    def coupled(self, K: np.ndarray, elastic: bool = True):
-        """LU of K - A (elastic) or K (rigid) and Z with q = Z a."""
+    def coupled(self, K: np.ndarray, elastic: bool = True, check_divergence: bool = True):
+        """LU of K - A (elastic) or K (rigid) and Z with q = Z a.  DivergenceError when the
+        elastic wing is at or beyond static divergence (det(K - A) <= 0): its linear
+        static solution is then not a state the wing can reach."""
         Kc = K - self.A if elastic else K
         lu = lu_factor(Kc, check_finite=False)
+        if elastic and check_divergence and beyond_divergence(lu):
+            raise DivergenceError(self._divergence_message(K))
         return lu, lu_solve(lu, self.B, check_finite=False)
+
+    def divergence(self, K: np.ndarray) -> dict:
+        """The divergence dynamic pressure and speed of stiffness K at the flight Mach
+        number (`engine.aeroelastic.divergence.divergence`)."""
+        return divergence(K, self.A, self.flight.q_psi, self.flight.density_slug_ft3)
+
+    def _divergence_message(self, K) -> str:
+        div = self.divergence(K)
+        at = (f"q_div = {div['q_psi']:.4g} psi, V_div = {div['speed_ft_s']:.4g} ft/s"
+              if div["q_psi"] is not None else "no real divergence root found")
+        return (f"the elastic wing is beyond static divergence at the flight's q = {self.flight.q_psi:.4g} psi "
+                f"({at}); stiffen the wing or lower q")
 
     def lift_coefficients(self, Z, elastic: bool = True) -> np.ndarray:
         """(Ls, Lc): half-wing lift (lbf) per sin(alpha) and per cos(alpha)."""
@@ -103,14 +120,15 @@ class AeroOperators:
                              f"at any angle of attack (the linear model's largest is {R:.4g} lbf)")
         return math.asin(lift_required / R) - phi
 
-    def solve_cases(self, K, cases: list[AeroCase], weight_lb: float | None, elastic: bool = True) -> dict:
+    def solve_cases(self, K, cases: list[AeroCase], weight_lb: float | None, elastic: bool = True,
+                    check_divergence: bool = True) -> dict:
         """Displacements (nfree, ncase), alpha (rad), half-wing lift (lbf) and the
         factors for the sensitivities.  Rigid loads do not need the structure: with
         K = None only alpha, lift and a = (sin, cos) are returned (q is None)."""
         if not elastic and K is None:
             lu, Z, Lsc = None, None, self.l_a
         else:
-            lu, Z = self.coupled(K, elastic)
+            lu, Z = self.coupled(K, elastic, check_divergence)
             Lsc = self.lift_coefficients(Z, elastic)
         alphas, lifts = [], []
         for c in cases:

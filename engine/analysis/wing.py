@@ -15,7 +15,7 @@ from ..aeroelastic.loads import aero_solve, aero_summary
 from ..aeroelastic.loop import StaticAeroelastic
 from ..aeroelastic.static import static_results
 from ..design.flight import flight_condition
-from ..design.wing import WingDesign
+from ..design.wing import WingDesign, limits_of
 from ..geometry.substructure import Ribs, Spars
 from ..structures.allowables import Allowables, strain_constraints
 from ..structures.from_design import build_model, load_vector, planform_of
@@ -179,6 +179,39 @@ def analyze(design: WingDesign) -> dict:
         t = time.perf_counter()
         res["margins"] = margins(model, pf, design, np.hstack(margin_Q), margin_names, grid)
         timings["margins"] = time.perf_counter() - t
+    res["warnings"] = linearity_warnings(res, limits_of(design), pf.semispan)
     timings["total"] = time.perf_counter() - t0
     res["timings_s"] = timings
     return res
+
+
+def _tip_warnings(what: str, w_le: float, w_te: float, twist_deg: float, lim: dict, semispan: float) -> list[str]:
+    out = []
+    w = max(abs(w_le), abs(w_te))
+    frac = lim["tip_deflection_fraction"]
+    if w > frac * semispan:
+        out.append(f"{what}: tip deflection {w:.4g} in is {100 * w / semispan:.3g} % of the semispan "
+                   f"{semispan:.4g} in (limit {100 * frac:.3g} %): beyond the range of linear theory")
+    if abs(twist_deg) > lim["tip_twist_deg"]:
+        out.append(f"{what}: tip twist {twist_deg:.3g} deg exceeds {lim['tip_twist_deg']:.3g} deg: "
+                   "beyond the range of linear theory")
+    return out
+
+
+def linearity_warnings(res: dict, lim: dict, semispan: float) -> list[str]:
+    """One line per result outside the linear range: tip deflection above a fraction of
+    the semispan, tip twist above a limit (`limits` of the design file), lattice solutions
+    beyond the linear lift range, divergence."""
+    out = []
+    for case in res.get("static", {}).get("cases", []):
+        t = case["tip"]
+        out += _tip_warnings(f"static case {case['name']!r}", t["w_le"], t["w_te"], t["twist_deg"], lim, semispan)
+    ae = res.get("aeroelastic")
+    if ae:
+        el = ae["tip_elastic"]
+        out += _tip_warnings("aeroelastic solution", el["w_le"], el["w_te"], el["twist_deg"], lim, semispan)
+        out += ae.get("warnings", [])
+    for key, what in (("aero", "lattice"), ("aero_rigid", "rigid-wing lattice")):
+        if res.get(key, {}).get("warning"):
+            out.append(f"{what}: {res[key]['warning']}")
+    return out

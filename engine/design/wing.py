@@ -113,6 +113,7 @@ class WingDesign:
     flight: Optional[dict] = None
     notes: str = ""
     allowables: Optional[dict] = None
+    limits: Optional[dict] = None
     kind: str = "wing"
 
 
@@ -287,7 +288,7 @@ def _planform(v) -> dict:
 
 
 _WING_KEYS = ("name", "planform", "structure", "kind", "load_cases", "analyses", "order", "quad_order",
-              "n_modes", "probes", "support", "flight", "notes", "allowables")
+              "n_modes", "probes", "support", "flight", "notes", "allowables", "limits")
 
 
 def wing_from_dict(d: Mapping) -> WingDesign:
@@ -321,7 +322,26 @@ def wing_from_dict(d: Mapping) -> WingDesign:
                       n_modes=_integer(d.get("n_modes", 10), "n_modes", 1, 60), probes=probes,
                       support=support, flight=dict(flight) if flight is not None else None,
                       notes=_string(d["notes"], "notes") if d.get("notes") else "",
-                      allowables=_allowables(d["allowables"]) if d.get("allowables") is not None else None)
+                      allowables=_allowables(d["allowables"]) if d.get("allowables") is not None else None,
+                      limits=_limits(d["limits"]) if d.get("limits") is not None else None)
+
+
+#: the linear-range limits of the results' warnings (`limits` in the design file)
+LIMITS = {"tip_deflection_fraction": (0.10, "", "of the semispan"), "tip_twist_deg": (5.0, "deg", "")}
+
+
+def limits_of(design: WingDesign) -> dict:
+    """The linear-range limits in force: the design's `limits` over the defaults."""
+    out = {k: v[0] for k, v in LIMITS.items()}
+    out.update(design.limits or {})
+    return out
+
+
+def _limits(v) -> dict:
+    """Linearity warning limits: tip deflection as a fraction of the semispan (default
+    0.10) and tip twist (deg, default 5): results beyond them carry a warning."""
+    d = _obj(v, "limits", optional=tuple(LIMITS))
+    return {k: _number(d[k], _key("limits", k), LIMITS[k][1], positive=True) for k in LIMITS if k in d}
 
 
 def _allowables(v) -> dict:
@@ -382,4 +402,5 @@ def wing_to_dict(w: WingDesign) -> dict:
         "analyses": list(w.analyses), "order": w.order, "quad_order": w.quad_order,
         "n_modes": w.n_modes, "probes": [[_f(a), _f(b)] for a, b in w.probes],
         "support": w.support, "flight": w.flight, "notes": w.notes, "allowables": w.allowables,
+        **({"limits": w.limits} if w.limits is not None else {}),     # absent: the hash of older files holds
     }
