@@ -19,7 +19,13 @@ class Cancelled(Exception):
     """Raised by a progress callback to stop an optimisation."""
 
 
-T_MIN_DEFAULT = {4: 0.005, 1: 0.020}   # minimum gauge per layer (in) when SizingOptions.t_min is None
+GAUGE_RULES = ("layer", "laminate")
+#: the dissertation's gauge rule (section 6.2): each ply layer >= 0.005 in, "unless the
+#: laminate was modeled as a single layer, in which case it was constrained to a value of
+#: 0.020 inches" -- the whole laminate
+GAUGE_DEFAULT = {4: "layer", 1: "laminate"}
+T_MIN_BY_RULE = {"layer": 0.005, "laminate": 0.020}      # in
+T_MIN_DEFAULT = {n: T_MIN_BY_RULE[GAUGE_DEFAULT[n]] for n in (4, 1)}   # when SizingOptions.t_min is None
 
 
 class TrimError(ValueError):
@@ -43,9 +49,11 @@ class SizingOptions:
     allowables: Allowables = field(default_factory=Allowables)
     flutter_ratio: float = 8.0
     flutter_on: str = "eigenvalues"
-    t_min: float | None = None                  # per layer; default 0.005 (4 layers) / 0.020 (1)
+    t_min: float | None = None                  # in; default by the gauge rule: 0.005 (layer) / 0.020 (laminate)
+    gauge: str | None = None                    # "layer": every ply layer >= t_min; "laminate": each skin's
+                                                # total >= t_min (and every layer >= 0); None: GAUGE_DEFAULT
     theta_bounds: tuple = (-60.0, 60.0)
-    t_max: float = 2.0
+    t_max: float = 2.0                          # in: the peak thickness of each skin's laminate
     load_factors: tuple = ()                    # vortex-lattice loads trimmed to n W / 2 at these n
     alpha_cases: tuple = ()                     # vortex-lattice loads at these fixed angles (deg)
     aero_loads: str = "rigid"                   # "rigid" (fixed loads) or "elastic" (coupled, exact)
@@ -60,6 +68,16 @@ class SizingOptions:
     aggregate: str = "none"                     # "none": every point constraint; "ks": one KS value per type
     aggregate_types: tuple = ("strain", "buckling")
     ks_rho: float = 50.0                        # KS draw-down: KS - max g <= ln(n) / rho
+
+    @property
+    def gauge_rule(self) -> str:
+        """The gauge rule in force: `gauge`, or the dissertation's default for `n_layers`."""
+        return self.gauge or GAUGE_DEFAULT[self.n_layers]
+
+    @property
+    def gauge_min(self) -> float:
+        """The minimum gauge in force (in): `t_min`, or the rule's default."""
+        return self.t_min if self.t_min is not None else T_MIN_BY_RULE[self.gauge_rule]
 
     def __post_init__(self):
         if self.family not in FAMILIES:
@@ -76,6 +94,10 @@ class SizingOptions:
         lo, hi = self.theta_bounds
         if not lo < hi:
             raise ValueError(f"theta_bounds must be (low, high) with low < high, got {self.theta_bounds}")
+        if self.gauge is not None and self.gauge not in GAUGE_RULES:
+            raise ValueError(f"gauge must be one of {GAUGE_RULES} (or None), got {self.gauge!r}")
+        if not self.t_max > 0:
+            raise ValueError(f"t_max must be > 0 in, got {self.t_max}")
         if self.t_min is not None and not self.t_min > 0:
             raise ValueError(f"t_min must be > 0 in, got {self.t_min}")
         if self.aggregate not in ("none", "ks"):

@@ -19,7 +19,7 @@ from ..design import files as design_files
 from ..structures.from_design import build_model, planform_of
 from ..structures.ritz.assembly import RitzSpace
 from ..structures.wing import WingModel
-from .options import PHIS, T_MIN_DEFAULT, SizingOptions
+from .options import PHIS, SizingOptions
 from .panels import PanelBuckling
 from .responses import Responses
 from .stiffness import StiffnessSensitivities
@@ -47,7 +47,7 @@ class SizingProblem(SkinVariables, StiffnessSensitivities, PanelBuckling, Respon
         self.cons = self.sub.constraints
         self.s = self.pf.semispan
         self.mat = st.skin_material
-        self.t_min = o.t_min if o.t_min is not None else T_MIN_DEFAULT[o.n_layers]
+        self.t_min = o.gauge_min
         self.layers = [(surf, phi) for surf in ("upper", "lower") for phi in PHIS]
         self._groups()
         self._basis()

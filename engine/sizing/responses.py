@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from ..aeroelastic.divergence import DivergenceError
 from ..aeroelastic.operators import AeroCase, AeroOperators
 from ..design.flight import flight_condition
 from ..geometry.substructure import Spars
@@ -102,6 +103,8 @@ class Responses:
         if self.aero_cases:
             try:
                 aero = self.aero.solve_cases(K, self.aero_cases, self.flight_weight)
+            except DivergenceError:
+                raise
             except ValueError as exc:
                 raise TrimError(str(exc)) from None
             parts.append(aero["q"])
@@ -152,12 +155,12 @@ class Responses:
             if o.flutter:
                 solvers.factor(M)
             Qr, aero, dQ_of = self._responses(x, K, Kf)
-        except (solvers.MechanismError, TrimError):
+        except (solvers.MechanismError, TrimError, DivergenceError):
             if self._cache is None:
                 raise
             # a trial point with negative thickness somewhere (between gauge check points),
-            # or so soft that the elastic wing cannot trim: report it as strongly
-            # infeasible so the line search backs off
+            # or so soft that the elastic wing cannot trim or diverges: report it as
+            # strongly infeasible so the line search backs off
             ng = sum(n for _, n in self._cache["names"])
             return {"grad": grad, "weight": float(self.weight(x)), "dweight": self.weight_gradient(),
                     "g": np.full(ng, 1e3), "dg": np.zeros((ng, self.nx)),

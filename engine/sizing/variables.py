@@ -115,16 +115,28 @@ class SkinVariables:
         return float(self.weight_gradient() @ np.asarray(x, float))
 
     def linear_constraints(self):
-        """(A, lb) with A x >= lb: minimum gauge per layer group, ply percentages, ply drop."""
+        """(A, lb) with A x >= lb at the gauge points of the whole planform: the minimum
+        gauge by the rule in force (`SizingOptions.gauge_rule`: every ply layer >= t_min,
+        or each skin's laminate >= t_min with every layer >= 0), the peak thickness of each
+        skin's laminate <= t_max, ply percentages and the ply-drop rate."""
         o = self.opts
         B = self.gauge_B
+        npt = B.shape[0]
         rows, lbs = [], []
+        layer_rule = o.gauge_rule == "layer"
         for gi in range(len(self.groups)):
-            R = np.zeros((B.shape[0], self.nx))
+            R = np.zeros((npt, self.nx))
             R[:, gi * self.nc:(gi + 1) * self.nc] = B
             rows.append(R)
-            share = min(v for v in self.groups[gi][1].values() if v > 0)
-            lbs.append(np.full(B.shape[0], self.t_min / share if o.n_layers == 1 else self.t_min))
+            share = min(v for v in self.groups[gi][1].values() if v > 0)   # the thinnest layer it feeds
+            lbs.append(np.full(npt, self.t_min / share if layer_rule else 0.0))
+        for surf in ("upper", "lower"):
+            total = self._skin_total_rows(surf)
+            if not layer_rule:
+                rows.append(total)
+                lbs.append(np.full(npt, self.t_min))
+            rows.append(-total)
+            lbs.append(np.full(npt, -o.t_max))
         if o.ply_percent_bounds and o.n_layers == 4:
             PL, PU = o.ply_percent_bounds
             for sk_groups in self._skin_group_sets():
@@ -145,6 +157,16 @@ class SkinVariables:
                 lbs += [np.full(d.shape[0], -o.ply_drop)] * 2
         return np.vstack(rows), np.concatenate(lbs)
 
+    def _skin_total_rows(self, surf: str) -> np.ndarray:
+        """Rows (npts, nx) of a skin's laminate thickness sum_l t_l at the gauge points."""
+        R = np.zeros((self.gauge_B.shape[0], self.nx))
+        for il, (s, _) in enumerate(self.layers):
+            if s != surf:
+                continue
+            for gi in np.flatnonzero(self.mix[il]):
+                R[:, gi * self.nc:(gi + 1) * self.nc] += self.mix[il, gi] * self.gauge_B
+        return R
+
     def _skin_group_sets(self):
         sets = {}
         for gi, (sk, _) in enumerate(self.groups):
@@ -152,10 +174,23 @@ class SkinVariables:
         return list(sets.values())
 
     def bounds(self):
-        lo = np.full(self.nx, -self.opts.t_max)
-        hi = np.full(self.nx, self.opts.t_max)
-        for gi in range(len(self.groups)):
+        """Box bounds implied by the peak-thickness limit, so they never cut the feasible set:
+        t_ij = (2i + 1)(2j + 1) / 4 * integral of t P_i P_j over the reference square, so
+        |t_ij| <= (2i + 1)(2j + 1) max|t| (|P_i| <= 1), with max|t| <= t_max / s_g for a group
+        that puts s_g t_g into each of its skins (all layers >= 0); the mean t_00 in
+        [0, t_max / s_g].
+        The angles within `theta_bounds` (deg)."""
+        o = self.opts
+        i, j = np.meshgrid(np.arange(o.nt[0]), np.arange(o.nt[1]), indexing="ij")
+        implied = ((2 * i + 1) * (2 * j + 1)).ravel().astype(float)
+        lo, hi = np.zeros(self.nx), np.zeros(self.nx)
+        for gi, (_, share) in enumerate(self.groups):
+            peak = o.t_max / sum(share.values())        # s_g: the group's thickness per skin
+            sl = slice(gi * self.nc, (gi + 1) * self.nc)
+            hi[sl] = implied * peak
+            lo[sl] = -implied * peak
             lo[gi * self.nc] = 0.0                       # mean thickness coefficient t00 >= 0
+            hi[gi * self.nc] = peak
         lo[self.n_t:], hi[self.n_t:] = self.opts.theta_bounds
         return list(zip(lo, hi))
 
