@@ -43,7 +43,7 @@ def _timeit(fn, repeat):
 def bench_vlm(repeat: int = 7) -> list[dict]:
     """Timings of the vortex lattice (see the module docstring); one row per mesh."""
     from engine.aero.vlm import VortexLattice
-    from engine.geometry.planform import business_jet
+    from engine.geometry.reference_planforms import business_jet
 
     pf = business_jet()
     alphas = [-2.0, 0.0, 2.0, 4.0, 6.0]

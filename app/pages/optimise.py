@@ -13,7 +13,8 @@ and the progress bar update live.  Cancel stops the job (Dash terminates the
 background process; the history so far is kept).  :func:`check_inputs` turns the form
 into ``(design, SizingOptions)``, with a :class:`FormError` naming the bad input;
 ValueErrors of the engine (e.g. ``SizingOptions`` validation) show as "Invalid design
-or options" (:func:`failure`).
+or options" (:func:`app.optimise_views.failure`).  The form is built by
+:mod:`app.optimise_layout`, the result views by :mod:`app.optimise_views`.
 
 The result panel says prominently whether the run converged to a feasible design (a
 non-converged or infeasible result says so, with the optimiser's message), and shows
@@ -38,52 +39,50 @@ aerodynamic cases, rows ``opt-aero-row``), ``opt-lift``, ``opt-buckling``.
 """
 from __future__ import annotations
 
-import csv
-import io
 import logging
 import math
 import time
 
 import dash
-import numpy as np
-import plotly.graph_objects as go
 from dash import Input, Output, State, callback, dash_table, dcc, html, no_update
 
 import engine.design.presets
 from app.components import card as _card
-from app.components import empty_figure as _empty_figure
-from app.components import field as _field
-from app.designs import files, presets
 from app.forms import FormError, number, parse_angles, parse_load_factors, whole
+from app.optimise_layout import (
+    AERO_LOADS,
+    FAMILIES,
+    FLUTTER_RATIO_DEFAULT,
+    FLUTTER_RATIO_MAX,
+    HISTORY_COLUMNS,
+    LIFT_FACTOR_MAX,
+    MAXITER_MAX,
+    MAXITER_MIN,
+    ORDER_MAX,
+    ORDER_MIN,
+    PLY_BOUNDS_DEFAULT,
+    PLY_DROP_MAX,
+    T_LIMIT,
+    T_MAX_DEFAULT,
+    THETA_DEFAULT,
+    THETA_LIMIT,
+    form_column,
+    wing_presets,
+)
+from app.optimise_views import (
+    apply_href,
+    empty_figure,
+    failure,
+    history_csv,
+    history_figure,
+    history_row,
+    jsonable,
+    result_panel,
+)
 from engine.design import SpecError
 from engine.sizing import T_MIN_DEFAULT, SizingOptions
 
 log = logging.getLogger(__name__)
-
-
-DEFAULT_PRESET = "business-jet"
-FAMILIES = ("UD", "UDrot", "VAT")
-CONSTRAINTS = [("strain", "Strain"), ("flutter", "Flutter (torsion/bending separation)"),
-               ("ply_percent", "Ply percentages (4 layers, bounds below)"),
-               ("buckling", "Panel buckling")]
-CONSTRAINT_TYPES = ("strain", "flutter", "buckling", "lift", "curvature")  # the history's g types
-ORDER_DEFAULT, ORDER_MIN, ORDER_MAX = 6, 3, 12
-MAXITER_DEFAULT, MAXITER_MIN, MAXITER_MAX = 100, 1, 1000
-PLY_DEFAULT = (60, 30, 10)
-LOAD_FACTORS_DEFAULT = "2.5, -1"
-AERO_LOADS = ("rigid", "elastic")
-LIFT_FACTOR_MAX = 20.0                # g
-_ENGINE_DEFAULTS = SizingOptions()
-T_MAX_DEFAULT, T_LIMIT = _ENGINE_DEFAULTS.t_max, 10.0                 # in
-THETA_DEFAULT, THETA_LIMIT = tuple(_ENGINE_DEFAULTS.theta_bounds), 90.0  # deg
-PLY_BOUNDS_DEFAULT = (10.0, 60.0)     # % of the skin thickness per layer (4 layers)
-PLY_DROP_MAX = 1.0                    # in/in
-FLUTTER_RATIO_DEFAULT, FLUTTER_RATIO_MAX = _ENGINE_DEFAULTS.flutter_ratio, 100.0
-WEIGHT_COLOR = "#1d5f8a"
-
-
-def wing_presets() -> list[str]:
-    return presets.wing_presets()
 
 
 def check_inputs(preset, family, layers, p0, p45, p90, constraints, load_factors, design_loads,
@@ -200,132 +199,6 @@ def check_inputs(preset, family, layers, p0, p45, p90, constraints, load_factors
 
 # ------------------------------------------------------------------------- layout
 
-def _num(id_, value, lo, hi, step="any", placeholder=None):
-    return dcc.Input(id=id_, type="number", value=value, min=lo, max=hi, step=step,
-                     placeholder=placeholder, className="num-input", style={"width": "100%"})
-
-
-HISTORY_COLUMNS = ([("iteration", "Iteration"), ("weight_lb", "Weight (lb)")]
-                   + [(f"max_{t}", f"max g {t}") for t in CONSTRAINT_TYPES]
-                   + [("time_s", "Time (s)")])
-
-
-def _form() -> html.Div:
-    presets = wing_presets()
-    default = DEFAULT_PRESET if DEFAULT_PRESET in presets else (presets[0] if presets else None)
-    return html.Div(className="form", children=[
-        _card("Wing and laminate",
-              _field("Wing preset", "", dcc.Dropdown(
-                  id="opt-preset", options=[{"label": n, "value": n} for n in presets],
-                  value=default, clearable=False)),
-              _field("Laminate family", "", dcc.RadioItems(
-                  id="opt-family", value="VAT", inline=True, className="radio-row",
-                  options=[{"label": " UD", "value": "UD"}, {"label": " UDrot", "value": "UDrot"},
-                           {"label": " VAT", "value": "VAT"}])),
-              html.P("UD: straight fibres along the span; UDrot: one rotated angle; VAT: the "
-                     "angle varies linearly from root (θ0) to tip (θ1).", className="hint"),
-              _field("Layers", "", dcc.RadioItems(
-                  id="opt-layers", value=4, inline=True, className="radio-row",
-                  options=[{"label": " 1 (fixed ply %)", "value": 1},
-                           {"label": " 4 (0/±45/90, ±45 linked)", "value": 4}])),
-              dcc.Checklist(id="opt-links", value=["pm45", "skins"], className="check-col",
-                            options=[{"label": " link +45 / −45 thicknesses (4 layers)",
-                                      "value": "pm45"},
-                                     {"label": " link upper and lower skins", "value": "skins"}]),
-              html.Div(id="opt-ply-block", hidden=True, children=[
-                  html.Div(className="field-grid opt-ply-grid", children=[
-                      _field("0°", "%", _num("opt-p0", PLY_DEFAULT[0], 0, 100)),
-                      _field("±45°", "%", _num("opt-p45", PLY_DEFAULT[1], 0, 100)),
-                      _field("90°", "%", _num("opt-p90", PLY_DEFAULT[2], 0, 100)),
-                  ]),
-                  html.P("Ply percentages must sum to 100.", className="hint"),
-              ])),
-        _card("Constraints and loads",
-              dcc.Checklist(id="opt-constraints", value=["strain"], className="check-col",
-                            options=[{"label": f" {lab}", "value": v} for v, lab in CONSTRAINTS]),
-              _field("Load factors", "g", dcc.Input(
-                  id="opt-load-factors", type="text", value=LOAD_FACTORS_DEFAULT,
-                  placeholder="e.g. 2.5, -1 (empty: the design's load cases)",
-                  className="text-input", style={"width": "100%"})),
-              _field("Angles of attack", "deg", dcc.Input(
-                  id="opt-alpha-cases", type="text", value="",
-                  placeholder="e.g. 4, 8 (fixed α cases; optional)",
-                  className="text-input", style={"width": "100%"})),
-              _field("Lift requirement at those angles", "g", _num(
-                  "opt-lift-factor", None, 0, LIFT_FACTOR_MAX,
-                  placeholder="n: L ≥ n W/2 (optional)")),
-              _field("Aero loads", "", dcc.RadioItems(
-                  id="opt-aero-loads", value="rigid", inline=True, className="radio-row",
-                  options=[{"label": " rigid", "value": "rigid"},
-                           {"label": " elastic", "value": "elastic"}])),
-              dcc.Checklist(id="opt-design-loads", value=[], className="check-col",
-                            options=[{"label": " also the design's static load cases",
-                                      "value": "yes"}]),
-              html.P("Load factors trim the vortex-lattice loads to n W/2; angles of attack "
-                     "fix α (with a lift requirement n, L ≥ n W/2 becomes a constraint). Rigid: "
-                     "the loads of the undeformed wing, fixed while sizing. Elastic: the coupled "
-                     "aeroelastic wing is solved exactly at every design, so the loads follow "
-                     "the skins — a swept wing washes out under load and trims at a higher "
-                     "angle. Both need a design with a flight section (e.g. business-jet); "
-                     "without load factors or angles the design's static load cases are used.",
-                     className="hint")),
-        _card("Bounds and limits",
-              html.Div(className="field-grid", children=[
-                  _field("Minimum gauge t_min", "in", _num(
-                      "opt-t-min", None, 0, T_LIMIT, placeholder="default")),
-                  _field("Maximum thickness t_max", "in", _num(
-                      "opt-t-max", T_MAX_DEFAULT, 0, T_LIMIT)),
-              ]),
-              html.P(f"t_min: per layer (empty: the default gauge, {T_MIN_DEFAULT[4]:g} in for "
-                     f"4 layers, {T_MIN_DEFAULT[1]:g} in for 1); t_max bounds each Legendre "
-                     "thickness coefficient of a layer (the total thickness for one layer).",
-                     className="hint"),
-              html.Div(id="opt-theta-block", children=html.Div(className="field-grid", children=[
-                  _field("Fibre angle θ low", "deg", _num(
-                      "opt-theta-low", THETA_DEFAULT[0], -THETA_LIMIT, THETA_LIMIT)),
-                  _field("Fibre angle θ high", "deg", _num(
-                      "opt-theta-high", THETA_DEFAULT[1], -THETA_LIMIT, THETA_LIMIT)),
-              ])),
-              html.Div(id="opt-ply-bounds-block", children=html.Div(
-                  className="field-grid", children=[
-                      _field("Ply % low", "%", _num("opt-ply-low", PLY_BOUNDS_DEFAULT[0], 0, 100)),
-                      _field("Ply % high", "%", _num("opt-ply-high", PLY_BOUNDS_DEFAULT[1], 0, 100)),
-                  ])),
-              html.Div(className="field-grid", children=[
-                  _field("Ply-drop rate limit", "in/in", _num(
-                      "opt-ply-drop", None, 0, PLY_DROP_MAX, placeholder="off")),
-                  _field("Flutter ratio", "λt/λb", _num(
-                      "opt-flutter-ratio", FLUTTER_RATIO_DEFAULT, 1, FLUTTER_RATIO_MAX)),
-                  _field("Strain knockdown", "", _num("opt-knockdown", 1.0, 0, 1)),
-              ]),
-              html.P("θ bounds apply to UDrot / VAT; ply % bounds to each layer of a 4-layer "
-                     "skin with the ply-percentage constraint; the flutter ratio is the required "
-                     "torsion/bending eigenvalue ratio (with flutter); the knockdown scales the "
-                     "strain allowables.", className="hint")),
-        _card("Resolution",
-              html.Div(className="field-grid", children=[
-                  _field("Thickness order", "", dcc.RadioItems(
-                      id="opt-nt", value=3, inline=True, className="radio-row",
-                      options=[{"label": " 2×2", "value": 2}, {"label": " 3×3", "value": 3}])),
-                  _field("Ritz order", "", _num("opt-order", ORDER_DEFAULT, ORDER_MIN, ORDER_MAX, 1)),
-                  _field("Max iterations", "", _num("opt-maxiter", MAXITER_DEFAULT, MAXITER_MIN,
-                                                    MAXITER_MAX, 1)),
-              ]),
-              html.P("Ritz order 6 is quick; the dissertation uses 8.", className="hint")),
-        html.Div(className="actions", children=[
-            html.Button("Run", id="opt-run", n_clicks=0, className="button button-primary"),
-            html.Button("Cancel", id="opt-cancel", n_clicks=0, disabled=True, className="button"),
-        ]),
-        html.Progress(id="opt-progress", value="0", max=str(MAXITER_DEFAULT),
-                      className="run-progress"),
-        html.Div(id="opt-status", className="verify-status", role="status", children="Ready."),
-    ])
-
-
-def empty_figure(text="Run an optimisation to see the weight history") -> go.Figure:
-    return _empty_figure(text, height=300)
-
-
 def layout(**_query) -> html.Div:
     return html.Div(className="page optimise-page", children=[
         html.Div(className="page-head", children=[
@@ -341,7 +214,7 @@ def layout(**_query) -> html.Div:
         dcc.Store(id="opt-design-store", data=None),
         dcc.Download(id="opt-design-download"),
         html.Div(className="panel-layout", children=[
-            html.Aside(_form(), className="sidebar"),
+            html.Aside(form_column(), className="sidebar"),
             html.Div(className="results main", children=[
                 html.Div(id="opt-error", className="alert", role="alert", hidden=True),
                 html.Div(id="opt-result", className="opt-result",
@@ -373,166 +246,6 @@ def layout(**_query) -> html.Div:
             ]),
         ]),
     ])
-
-
-# ------------------------------------------------------------------------ results
-
-def _f(v):
-    """A JSON-safe float (None for missing / non-finite)."""
-    if v is None:
-        return None
-    try:
-        v = float(v)
-    except (TypeError, ValueError):
-        return None
-    return v if math.isfinite(v) else None
-
-
-def history_row(rec: dict) -> dict:
-    mc = rec.get("max_constraint") or {}
-    row = {"iteration": int(rec["iteration"]), "weight_lb": round(float(rec["weight"]), 4),
-           "time_s": round(float(rec.get("time_s", 0.0)), 2)}
-    for t in CONSTRAINT_TYPES:
-        v = _f(mc.get(t))
-        row[f"max_{t}"] = None if v is None else float(f"{v:.4g}")
-    return row
-
-
-def history_figure(rows: list[dict]) -> go.Figure:
-    if not rows:
-        return empty_figure("Waiting for the first iteration…")
-    fig = go.Figure(go.Scatter(
-        x=[r["iteration"] for r in rows], y=[r["weight_lb"] for r in rows], mode="lines+markers",
-        line=dict(color=WEIGHT_COLOR), name="weight",
-        hovertemplate="iteration %{x}<br>%{y:.5g} lb<extra></extra>"))
-    fig.update_layout(template="plotly_white", height=300, margin=dict(l=60, r=20, t=30, b=50),
-                      xaxis=dict(title="iteration", rangemode="tozero"),
-                      yaxis=dict(title="skin weight (lb)"), showlegend=False)
-    return fig
-
-
-def history_csv(rows: list[dict]) -> str:
-    buf = io.StringIO()
-    w = csv.writer(buf)
-    w.writerow([n for _, n in HISTORY_COLUMNS])
-    for r in rows:
-        w.writerow(["" if r.get(c) is None else r.get(c) for c, _ in HISTORY_COLUMNS])
-    return buf.getvalue()
-
-
-def _stat(label, value, detail=None, **kw) -> html.Div:
-    return html.Div(className="stat", children=[
-        html.Div(label, className="stat-label"),
-        html.Div(value, className="stat-value", **kw),
-        html.Div(detail or "", className="stat-detail"),
-    ])
-
-
-def _angles_text(angles: dict) -> str:
-    parts = []
-    for surf in ("upper", "lower"):
-        a = angles.get(surf)
-        if a is None:
-            continue
-        t0, t1 = (float(v) for v in a)
-        parts.append(f"{surf}: θ0 {t0:+.1f}°, θ1 {t1:+.1f}°")
-    return "; ".join(parts) or "–"
-
-
-def result_panel(res: dict) -> list:
-    ok = bool(res["converged"])
-    if ok:
-        banner = html.Div(id="opt-verdict", className="opt-verdict ok", role="status", children=[
-            html.Strong("Converged."), html.Span(f" Feasible design found. {res['message']}")])
-    else:
-        why = "Infeasible" if not res["feasible"] else "NOT converged"
-        banner = html.Div(id="opt-verdict", className="opt-verdict bad", role="alert", children=[
-            html.Strong(f"{why}:"), html.Span(f" {res['message']}"),
-            html.Div("The design below is the optimiser's last iterate, not an optimum.",
-                     className="stat-detail")])
-    wb = res["weight_breakdown"]
-    cons = res.get("constraints") or {}
-    mx = {k: v for k, v in (cons.get("max") or {}).items() if v is not None}
-    stats = [
-        _stat("Skin weight (lb)", f"{res['weight']:.2f}",
-              f"upper {_f(wb.get('upper')):.2f} / lower {_f(wb.get('lower')):.2f}", id="opt-weight"),
-        _stat("Active constraints", ", ".join(res["active"]) or "none",
-              "max g: " + ", ".join(f"{k} {v:+.3g}" for k, v in mx.items()), id="opt-active"),
-        _stat("Fibre angles", res["variables"]["family"],
-              _angles_text(res["variables"].get("angles") or {}), id="opt-angles"),
-        _stat("Run", f"{res['seconds']:.1f} s", f"{res['iterations']} iterations",
-              id="opt-time"),
-    ]
-    kb = _f(cons.get("buckling_min_factor"))
-    if kb is not None:
-        stats.append(_stat("Min buckling factor", f"{kb:.3g}",
-                           "panel buckling (critical when below 1)", id="opt-buckling"))
-    return [banner, html.Div(className="summary", children=stats)] + aero_panel(cons)
-
-
-def aero_panel(cons: dict) -> list:
-    """The trim angle (deg) and half-wing lift (lbf) of each aerodynamic case, and the
-    lift requirement of the fixed-alpha cases; [] without aerodynamic cases."""
-    cases = cons.get("aero") or []
-    if not cases:
-        return []
-    lift = cons.get("lift") or None
-    head = html.Thead(html.Tr([html.Th("Aerodynamic case", style={"width": "auto"}),
-                               html.Th("Loads"), html.Th("α (deg)"), html.Th("Lift (lbf)")]))
-    body = []
-    for c in cases:
-        a, L = _f(c.get("alpha_deg")), _f(c.get("lift_lbf"))
-        body.append(html.Tr(className="opt-aero-row", children=[
-            html.Td(str(c.get("case", "")), className="label", style={"width": "auto"}),
-            html.Td(str(c.get("loads") or ""), className="label"),
-            html.Td("–" if a is None else f"{a:+.3f}", className="opt-aero-alpha"),
-            html.Td("–" if L is None else f"{L:,.0f}", className="opt-aero-lift")]))
-    out = [html.Table(id="opt-aero", className="results-table opt-aero",
-                      children=[head, html.Tbody(body)])]
-    detail = "Half-wing lift; trimmed cases carry n W/2 by construction."
-    if lift and _f(lift.get("required")) is not None:
-        got = ", ".join(f"{_f(v):,.0f}" for v in lift.get("lift") or [] if _f(v) is not None)
-        detail = (f"Lift requirement of the fixed-α cases: L ≥ {_f(lift['required']):,.0f} lbf "
-                  f"(half wing); lift {got or '–'} lbf. " + detail)
-    out.append(html.P(detail, id="opt-lift", className="hint"))
-    return out
-
-
-def jsonable(obj):
-    if isinstance(obj, dict):
-        return {str(k): jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        return _f(obj)
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    return obj
-
-
-def apply_href(design: dict) -> str | None:
-    """``/design?d=<token>`` of a sized design, or None when the link would be too long."""
-    token = files.encode_design(design)
-    if len(token) > files.MAX_TOKEN_CHARS:
-        return None
-    return f"/design?d={token}"
-
-
-def failure(exc: Exception) -> tuple[list, str]:
-    """The error banner and status of a run that stopped with `exc`: a bad input
-    (:class:`FormError`), a design or options the engine refuses (SpecError or a
-    ValueError, e.g. from ``SizingOptions`` validation or a preset without a trim
-    weight), or an unexpected failure."""
-    if isinstance(exc, FormError):
-        return [html.Strong("Check the inputs:"), html.Span(str(exc))], "Not run."
-    if isinstance(exc, (SpecError, ValueError)):
-        return [html.Strong("Invalid design or options:"), html.Span(str(exc))], "Failed."
-    return [html.Strong("The optimisation failed:"),
-            html.Span(f"{type(exc).__name__}: {exc}")], "Failed."
 
 
 # ---------------------------------------------------------------------- callbacks

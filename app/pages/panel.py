@@ -4,6 +4,8 @@ The form builds a design file (the same JSON as the CLI and the tests), the Run
 button sends it through the result cache (:func:`app.cache.run_with_info`), and the
 page shows the buckling factors, natural frequencies, DOF count, solve time and the
 mode shapes.  Invalid designs (``engine.design.SpecError``) are reported in an alert.
+The form and the results column are built by :mod:`app.panel_layout`, the tables and
+stats filled from a result by :mod:`app.panel_views`.
 
 Stable element ids (tests and docs rely on them): ``panel-run``, ``panel-order``,
 ``panel-nx``, ``panel-error``, ``panel-buckling-table``, ``panel-freq-table``,
@@ -12,19 +14,30 @@ Stable element ids (tests and docs rely on them): ``panel-run``, ``panel-order``
 """
 from __future__ import annotations
 
-import copy
 import json
 import logging
 import math
 from typing import Any
 
 import dash
-from dash import Input, Output, State, callback, dash_table, dcc, html, no_update
+from dash import Input, Output, State, callback, dcc, html, no_update
 
 from app import figures
 from app.cache import run_with_info
-from app.components import card as _card
-from app.components import field as _field
+from app.panel_layout import (
+    ANALYSES,
+    BC_IDS,
+    BUCKLING_HEAD,
+    FREQ_HEAD,
+    LOAD_FIELDS,
+    MATERIAL_FIELDS,
+    NUMERIC_IDS,
+    PLY_COLUMNS,
+    form_column,
+    placeholder_table,
+    results_column,
+)
+from app.panel_views import N_BUCKLING_SHOWN, N_FREQ_SHOWN, buckling_table, error_box, freq_table, mode_options, summary
 from engine.design import SpecError
 
 log = logging.getLogger(__name__)
@@ -42,45 +55,6 @@ DEFAULT_DESIGN: dict = {
     "analyses": ["buckling", "modes", "static"], "order": 10, "n_modes": 10,
     "probes": [[0, 0]],
 }
-
-PRESETS = ["QI", "AP", "VAT1", "VAT2", "VAT3", "UD"]
-ANALYSES = [("buckling", "Buckling"), ("modes", "Vibration modes"), ("static", "Static")]
-N_BUCKLING_SHOWN = 5
-N_FREQ_SHOWN = 10
-ORDER_MIN, ORDER_MAX = 4, 16
-
-#: the ply table's starting stack, bottom to top: [0/45/-45/90]s plus one steered pair
-DEFAULT_PLIES = [
-    {"angle": 0, "phi": None, "T0": None, "T1": None, "thickness": 0.0053},
-    {"angle": None, "phi": 0, "T0": 45, "T1": 0, "thickness": 0.0053},
-    {"angle": None, "phi": 0, "T0": -45, "T1": 0, "thickness": 0.0053},
-    {"angle": 90, "phi": None, "T0": None, "T1": None, "thickness": 0.0053},
-    {"angle": 90, "phi": None, "T0": None, "T1": None, "thickness": 0.0053},
-    {"angle": None, "phi": 0, "T0": -45, "T1": 0, "thickness": 0.0053},
-    {"angle": None, "phi": 0, "T0": 45, "T1": 0, "thickness": 0.0053},
-    {"angle": 0, "phi": None, "T0": None, "T1": None, "thickness": 0.0053},
-]
-
-# (id suffix, label, unit, key in the design's sub-dict)
-MATERIAL_FIELDS = [
-    ("e1", "E1", "psi", "E1"), ("e2", "E2", "psi", "E2"), ("g12", "G12", "psi", "G12"),
-    ("nu12", "ν12", "–", "nu12"), ("g13", "G13", "psi", "G13"), ("g23", "G23", "psi", "G23"),
-    ("density", "Weight density", "lb/in³", "density"),
-]
-LOAD_FIELDS = [
-    ("nx", "Nx", "lbf/in", "Nx"), ("ny", "Ny", "lbf/in", "Ny"),
-    ("nxy", "Nxy", "lbf/in", "Nxy"), ("pressure", "Pressure", "psi", "pressure"),
-]
-CORNER_IDS = [f"panel-c{i}{ax}" for i in range(1, 5) for ax in ("x", "y")]
-MATERIAL_IDS = [f"panel-{s}" for s, *_ in MATERIAL_FIELDS]
-LOAD_IDS = [f"panel-{s}" for s, *_ in LOAD_FIELDS]
-BC_IDS = [f"panel-bc-{k}" for k in range(1, 5)]
-NUMERIC_IDS = CORNER_IDS + MATERIAL_IDS + LOAD_IDS + ["panel-ply-thickness"]
-
-PLY_COLUMNS = [
-    ("angle", "angle θ (deg)"), ("phi", "φ (deg)"), ("T0", "T0 (deg)"),
-    ("T1", "T1 (deg)"), ("thickness", "thickness (in)"),
-]
 
 
 # ------------------------------------------------------------------ form <-> design
@@ -212,149 +186,6 @@ def _clean(v: float) -> float | int:
 
 # ------------------------------------------------------------------------- layout
 
-def _num_input(id_: str, value, *, width: str = "100%", **kw) -> dcc.Input:
-    return dcc.Input(id=id_, type="number", value=value, step="any", className="num-input",
-                     style={"width": width}, **kw)
-
-
-def _form(d: dict) -> html.Div:
-    corners = d["corners"]
-    corner_rows = [
-        html.Div(className="corner-row", children=[
-            html.Span(f"{i}", className="corner-index", title=f"corner {i}"),
-            _num_input(f"panel-c{i}x", corners[i - 1][0]),
-            _num_input(f"panel-c{i}y", corners[i - 1][1]),
-        ]) for i in range(1, 5)
-    ]
-    mat = d["material"]
-    loads = d["loads"]
-    edges = [f"{k} → {k % 4 + 1}" for k in range(1, 5)]
-    return html.Div(className="form", children=[
-        _card("Design", _field("Name", "", dcc.Input(id="panel-name", type="text",
-                                                      value=d["name"], debounce=True,
-                                                      className="text-input"))),
-        _card("Geometry",
-              html.P("Corners in order (counter-clockwise); edge k runs from corner k to k+1.",
-                     className="hint"),
-              html.Div(className="corner-row corner-head",
-                       children=[html.Span("#"), html.Span("x (in)"), html.Span("y (in)")]),
-              *corner_rows),
-        _card("Laminate",
-              dcc.RadioItems(
-                  id="panel-laminate-mode", value="preset", inline=True, className="radio",
-                  options=[{"label": "Preset", "value": "preset"},
-                           {"label": "Ply table", "value": "plies"}]),
-              html.Div(id="panel-preset-block", children=[
-                  _field("Preset", "", dcc.Dropdown(
-                      id="panel-preset", options=PRESETS, value=d["laminate"]["preset"],
-                      clearable=False, searchable=False)),
-                  _field("Ply thickness", "in", _num_input(
-                      "panel-ply-thickness", d["laminate"]["ply_thickness"])),
-              ]),
-              html.Div(id="panel-plies-block", hidden=True, children=[
-                  html.P("Bottom to top. Straight ply: angle. Steered ply φ⟨T0|T1⟩: "
-                         "leave the angle blank.", className="hint"),
-                  dash_table.DataTable(
-                      id="panel-plies", data=copy.deepcopy(DEFAULT_PLIES),
-                      columns=[{"id": c, "name": n, "type": "numeric", "editable": True}
-                               for c, n in PLY_COLUMNS],
-                      editable=True, row_deletable=True,
-                      style_table={"overflowX": "auto"},
-                      style_cell={"fontFamily": "inherit", "fontSize": "13px",
-                                  "padding": "3px 6px", "minWidth": "52px",
-                                  "textAlign": "right"},
-                      style_header={"fontWeight": "600", "backgroundColor": "#f1f4f7",
-                                    "whiteSpace": "normal", "height": "auto"},
-                  ),
-                  html.Button("Add ply", id="panel-add-ply", n_clicks=0,
-                              className="button button-small"),
-              ]),
-              ),
-        _card("Material", html.Div(className="field-grid", children=[
-            _field(label, unit, _num_input(f"panel-{s}", mat[key]))
-            for s, label, unit, key in MATERIAL_FIELDS
-        ])),
-        _card("Boundary conditions",
-              html.P("S simply supported, C clamped, F free.", className="hint"),
-              html.Div(className="field-grid bc-grid", children=[
-                  _field(f"Edge {edges[k]}", "", dcc.Dropdown(
-                      id=BC_IDS[k], options=["S", "C", "F"], value=d["bc"][k],
-                      clearable=False, searchable=False))
-                  for k in range(4)
-              ])),
-        _card("Loads",
-              html.P("Uniform edge loads; compression is negative.", className="hint"),
-              html.Div(className="field-grid", children=[
-                  _field(label, unit, _num_input(f"panel-{s}", loads[key]))
-                  for s, label, unit, key in LOAD_FIELDS
-              ])),
-        _card("Analysis",
-              _field("Ritz order (terms per direction)", "", dcc.Slider(
-                  id="panel-order", min=ORDER_MIN, max=ORDER_MAX, step=1, value=d["order"],
-                  marks={k: str(k) for k in range(ORDER_MIN, ORDER_MAX + 1, 2)},
-                  allow_direct_input=True, className="order-slider")),
-              dcc.Checklist(id="panel-analyses", inline=True, className="checklist",
-                            options=[{"label": lbl, "value": v} for v, lbl in ANALYSES],
-                            value=list(d["analyses"]))),
-        html.Div(className="actions", children=[
-            html.Button("Run", id="panel-run", n_clicks=0, className="button button-primary"),
-            html.Button("Download design (JSON)", id="panel-download-button", n_clicks=0,
-                        className="button"),
-            dcc.Download(id="panel-download"),
-        ]),
-    ])
-
-
-def _placeholder_table(id_: str, head: list[str], message: str) -> html.Table:
-    return html.Table(id=id_, className="results-table", children=[
-        html.Thead(html.Tr([html.Th(h) for h in head])),
-        html.Tbody(html.Tr(html.Td(message, colSpan=len(head), className="empty"))),
-    ])
-
-
-BUCKLING_HEAD = ["Mode", "λ"]
-FREQ_HEAD = ["Mode", "f (Hz)"]
-
-
-def _results() -> html.Div:
-    return html.Div(className="results", children=[
-        html.Div(id="panel-error", className="alert", role="alert", hidden=True),
-        html.Div(id="panel-summary", className="summary"),
-        html.Div(className="two-col", children=[
-            _card("Buckling factors λ (× applied load)",
-                  html.Div(id="panel-buckling-wrap", children=_placeholder_table(
-                      "panel-buckling-table", BUCKLING_HEAD, "Press Run")),
-                  html.P(id="panel-buckling-note", className="hint")),
-            _card("Natural frequencies",
-                  html.Div(id="panel-freq-wrap", children=_placeholder_table(
-                      "panel-freq-table", FREQ_HEAD, "Press Run"))),
-        ]),
-        html.Div(className="two-col", children=[
-            _card("Buckling mode shape",
-                  html.Div(className="mode-picker-row", children=[
-                      html.Span("Mode", className="mode-picker-label"),
-                      dcc.RadioItems(id="panel-buckling-mode-index", options=[], value=0,
-                                     inline=True, className="mode-picker")]),
-                  dcc.Graph(id="panel-buckling-mode", figure=figures.empty_figure("Press Run"),
-                            config={"displaylogo": False}, className="mode-graph"),
-                  class_name="figure-card"),
-            _card("Vibration mode shape",
-                  html.Div(className="mode-picker-row", children=[
-                      html.Span("Mode", className="mode-picker-label"),
-                      dcc.RadioItems(id="panel-vibration-mode-index", options=[], value=0,
-                                     inline=True, className="mode-picker")]),
-                  dcc.Graph(id="panel-vibration-mode", figure=figures.empty_figure("Press Run"),
-                            config={"displaylogo": False}, className="mode-graph"),
-                  class_name="figure-card"),
-        ]),
-        html.Div(id="panel-static-wrap", hidden=True, children=_card(
-            "Static deflection",
-            dcc.Graph(id="panel-static", figure=figures.empty_figure(""),
-                      config={"displaylogo": False}, className="mode-graph"),
-            class_name="figure-card")),
-    ])
-
-
 def layout(**_query):
     return html.Div(className="page panel-page", children=[
         html.Div(className="page-head", children=[
@@ -366,118 +197,12 @@ def layout(**_query):
         ]),
         dcc.Store(id="panel-design", storage_type="memory"),
         html.Div(className="panel-layout", children=[
-            html.Aside(_form(DEFAULT_DESIGN), className="sidebar"),
-            html.Main(dcc.Loading(_results(), type="dot", delay_show=400,
+            html.Aside(form_column(DEFAULT_DESIGN), className="sidebar"),
+            html.Main(dcc.Loading(results_column(), type="dot", delay_show=400,
                                   overlay_style={"visibility": "visible", "opacity": 0.55}),
                       className="main"),
         ]),
     ])
-
-
-# ------------------------------------------------------------------ result views
-
-def _fmt(v, digits: int = 5) -> str:
-    try:
-        v = float(v)
-    except (TypeError, ValueError):
-        return "–"
-    return f"{v:.{digits}g}" if math.isfinite(v) else "–"
-
-
-def _pos(v) -> str:
-    """A coordinate (in) to 0.001 in, without "-0.000"."""
-    try:
-        v = float(v)
-    except (TypeError, ValueError):
-        return "–"
-    return f"{v + 0.0:.3f}" if abs(v) >= 5e-4 else "0.000"
-
-
-def buckling_table(result: dict, loads: dict) -> tuple[html.Table, str]:
-    """The first buckling factors with the critical loads λ·N of the applied components."""
-    buckling = result.get("buckling")
-    if buckling is None:
-        return _placeholder_table("panel-buckling-table", BUCKLING_HEAD,
-                                  "Buckling not requested"), ""
-    factors = list(buckling.get("factors") or [])[:N_BUCKLING_SHOWN]
-    comps = [(k, loads.get(k, 0) or 0) for k in ("Nx", "Ny", "Nxy")]
-    comps = [(k, n) for k, n in comps if n]
-    head = BUCKLING_HEAD + [f"λ·{k} (lbf/in)" for k, _ in comps]
-    note = ""
-    negative = list(buckling.get("negative_factors") or [])
-    if negative:
-        smallest = min(negative, key=abs)
-        note = (f"{len(negative)} negative factor(s) too: the panel would also buckle under the "
-                f"reversed load, first at λ = {_fmt(smallest, 4)}.")
-    pre = buckling.get("prebuckling") or {}
-    spans = [f"{k} {_fmt(r['min'], 4)} … {_fmt(r['max'], 4)}" for k, r in pre.items()
-             if isinstance(r, dict) and {"min", "max"} <= r.keys()
-             and abs(r["max"] - r["min"]) > 1e-6 * (abs(r["max"]) + abs(r["min"]) + 1e-30)]
-    if spans:
-        note = (f"Pre-buckling resultants over the panel (lbf/in): {', '.join(spans)}. "
-                + note).strip()
-    if not factors:
-        msg = "No positive factor: this load does not buckle the panel"
-        return _placeholder_table("panel-buckling-table", head, msg), note
-    rows = [html.Tr([html.Td(str(i + 1)), html.Td(_fmt(lam), className="num factor")]
-                    + [html.Td(_fmt(lam * n, 4), className="num") for _, n in comps])
-            for i, lam in enumerate(factors)]
-    table = html.Table(id="panel-buckling-table", className="results-table", children=[
-        html.Thead(html.Tr([html.Th(h) for h in head])), html.Tbody(rows)])
-    return table, note
-
-
-def freq_table(result: dict) -> html.Table:
-    modes = result.get("modes")
-    if modes is None:
-        return _placeholder_table("panel-freq-table", FREQ_HEAD, "Vibration not requested")
-    freqs = list(modes.get("frequencies_hz") or [])[:N_FREQ_SHOWN]
-    if not freqs:
-        return _placeholder_table("panel-freq-table", FREQ_HEAD, "No modes")
-    rows = [html.Tr([html.Td(str(i + 1)), html.Td(_fmt(f), className="num")])
-            for i, f in enumerate(freqs)]
-    return html.Table(id="panel-freq-table", className="results-table", children=[
-        html.Thead(html.Tr([html.Th(h) for h in FREQ_HEAD])), html.Tbody(rows)])
-
-
-def _stat(label: str, value, detail=None, id_: str | None = None) -> html.Div:
-    kw = {"id": id_} if id_ else {}
-    return html.Div(className="stat", children=[
-        html.Div(label, className="stat-label"),
-        html.Div(value, className="stat-value", **kw),
-        html.Div(detail or "", className="stat-detail"),
-    ])
-
-
-def summary(result: dict, from_cache: bool, design: dict | None = None) -> list:
-    t = result.get("timings_s") or {}
-    parts = [f"{k} {_fmt(t[k], 2)} s" for k in ("assembly", "buckling", "modes", "static")
-             if k in t]
-    stats = [
-        _stat("Degrees of freedom", f"{result.get('dof', '–')}",
-              f"{result.get('dof_free', '–')} free after boundary conditions", "panel-dof"),
-        _stat("Solve time", f"{_fmt(t.get('total'), 3)} s",
-              ("from cache · " if from_cache else "") + ", ".join(parts), "panel-time"),
-    ]
-    if result.get("weight_lb") is not None:
-        stats.append(_stat("Weight", f"{_fmt(result['weight_lb'], 4)} lb",
-                           f"Ritz order {result.get('order', '–')}"
-                           + (f", in-plane edges {result['inplane']}" if result.get("inplane")
-                              else "")))
-    static = result.get("static") or {}
-    peak = static.get("max_deflection")
-    if peak and design and design.get("loads", {}).get("pressure"):
-        stats.append(_stat("Max deflection |w|", f"{_fmt(peak.get('value'), 4)} in",
-                           f"at x = {_pos(peak.get('x'))} in, y = {_pos(peak.get('y'))} in"))
-    return stats
-
-
-def _mode_options(n: int) -> list[dict]:
-    return [{"label": str(i + 1), "value": i} for i in range(n)]
-
-
-def _error_box(title: str, message: str) -> list:
-    return [html.Strong(title), html.Span(message)]
 
 
 # ---------------------------------------------------------------------- callbacks
@@ -522,24 +247,24 @@ def run_panel(clicks, submits, form, b_value, v_value):
     """Build the design from the form, solve it through the cache, fill the tables."""
     cleared = dict(
         design=None,
-        buckling=_placeholder_table("panel-buckling-table", BUCKLING_HEAD, "No result"),
+        buckling=placeholder_table("panel-buckling-table", BUCKLING_HEAD, "No result"),
         note="",
-        freqs=_placeholder_table("panel-freq-table", FREQ_HEAD, "No result"),
+        freqs=placeholder_table("panel-freq-table", FREQ_HEAD, "No result"),
         summary=[], b_options=[], b_value=0, v_options=[], v_value=0, static_hidden=True,
     )
     try:
         design = build_design(form)
         result, from_cache = run_with_info(design)
     except FormError as exc:
-        return {**cleared, "error": _error_box("Check the form: ", str(exc)),
+        return {**cleared, "error": error_box("Check the form: ", str(exc)),
                 "error_hidden": False}
     except SpecError as exc:
-        return {**cleared, "error": _error_box("Invalid design: ", str(exc)),
+        return {**cleared, "error": error_box("Invalid design: ", str(exc)),
                 "error_hidden": False}
     except Exception as exc:  # noqa: BLE001 — the page must survive an engine failure
         log.exception("engine run failed")
         return {**cleared,
-                "error": _error_box("The engine failed: ", f"{type(exc).__name__}: {exc}"),
+                "error": error_box("The engine failed: ", f"{type(exc).__name__}: {exc}"),
                 "error_hidden": False}
 
     table, note = buckling_table(result, design["loads"])
@@ -552,8 +277,8 @@ def run_panel(clicks, submits, form, b_value, v_value):
     return dict(
         design=design, buckling=table, note=note, freqs=freq_table(result),
         summary=summary(result, from_cache, design), error=None, error_hidden=True,
-        b_options=_mode_options(n_b), b_value=b_value if (b_value or 0) < n_b else 0,
-        v_options=_mode_options(n_v), v_value=v_value if (v_value or 0) < n_v else 0,
+        b_options=mode_options(n_b), b_value=b_value if (b_value or 0) < n_b else 0,
+        v_options=mode_options(n_v), v_value=v_value if (v_value or 0) < n_v else 0,
         static_hidden=not has_static,
     )
 

@@ -4,8 +4,10 @@
 ``wing_mesh``         -- ``WingMesh``: the shell/beam/solid mesh of a wing design
                          (``wing_mesh_grid``: the node grid on the airfoil surfaces;
                          ``wing_mesh_groups``: skins, spar and rib webs and caps, core);
-``calculix_plate``    -- a single quadrilateral laminated (VAT) panel as S8R shells:
-                         input writer, ``ccx`` runner, eigenvalue and buckling readers;
+``calculix_plate``    -- a single quadrilateral laminated (VAT) panel as S8R shells,
+                         solved for buckling factors and frequencies
+                         (``plate_deck``: its mesh and input writer);
+``ccx``               -- the ``ccx`` runner and the ``.dat`` eigenvalue and buckling reader;
 ``calculix_wing``     -- the wing mesh as a CalculiX deck, solved for modes and statics;
 ``nastran``           -- the wing mesh as a Nastran bulk-data file (SOL 103/101);
 ``compare``           -- the Ritz results of a design against its CalculiX twin (MAC,

@@ -3,7 +3,7 @@
 ``solve_wing(design, element_size)`` meshes a wing design file
 (``engine.fem.wing_mesh.build_wing_mesh``), writes one CalculiX input with a
 *FREQUENCY step (natural frequencies and mode shapes) followed by one *STATIC step
-per load case, runs it (``engine.fem.calculix_plate.run_ccx``) and reads the .dat:
+per load case, runs it (``engine.fem.ccx.run_ccx``) and reads the .dat:
 frequencies, the displacements of the probe nodes (the upper-skin corner nodes,
 the tip LE and TE nodes, the LE and TE lines) for every mode and load case, the
 mid-surface strains of the upper-skin elements of one chord row at mid-semispan,
@@ -18,7 +18,7 @@ Modelling choices forced by CalculiX's expansion of shells and beams into bricks
 rigid bodies of the expanded nodes):
 
 * Skin and web shells use the engineering-constants lamina of
-  ``calculix_plate._mat_lines`` with nu13 = nu23 = 0 and a material frame per
+  ``plate_deck._mat_lines`` with nu13 = nu23 = 0 and a material frame per
   element (axis 3 = the shell normal), so a knot's rigid through-thickness line
   cannot stiffen the membrane (the plane-stress Q and G13, G23 -- all that the plate
   theory uses -- are unchanged).  Webs: E1 = E2 = E, nu12 = nu, G = E / (2 (1 + nu)).
@@ -46,7 +46,8 @@ from pathlib import Path
 
 import numpy as np
 
-from engine.fem.calculix_plate import G_INCH, _mat_lines, ccx_version, parse_dat, run_ccx
+from engine.fem.ccx import ccx_version, parse_dat, run_ccx
+from engine.fem.plate_deck import G_INCH, _mat_lines
 from engine.fem.wing_mesh import WingMesh, build_wing_mesh
 
 __all__ = ["write_wing_inp", "solve_wing", "read_node_blocks", "read_strain_blocks", "strains_to_global",

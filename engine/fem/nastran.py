@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from engine.fem.calculix_plate import G_INCH
+from engine.fem.plate_deck import G_INCH
 from engine.fem.wing_mesh import WingMesh
 
 __all__ = ["write_bdf", "read_bdf_counts", "nastran_float", "expected_counts"]

@@ -35,7 +35,7 @@ Conventions of the FE model (see engine/fem/calculix_plate.py):
   2 (D12 + 2 D66) + D22 (a/(m b))^2].
 * Lamina model in the expanded C3D20R bricks: E3 = E2, G13 and G23 as given,
   nu13 = nu23 = 0 (the plane-stress Q and transverse shear -- everything plate
-  theory uses -- are unchanged; see calculix_plate._mat_lines for why).
+  theory uses -- are unchanged; see plate_deck._mat_lines for why).
 """
 from __future__ import annotations
 
@@ -50,19 +50,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from engine.fem.calculix_plate import (
-    BUCKLE_ACCEPT,
-    BUCKLE_TARGET,
-    ELEMENT_TYPE,
-    G_INCH,
-    _is_isotropic,
-    ccx_version,
-    laminate_abd,
-    polygon_centroid,
-    resolve_inplane,
-    solve_plate,
-    tow_path,
-)
+from engine.fem.calculix_plate import BUCKLE_ACCEPT, BUCKLE_TARGET, laminate_abd, solve_plate
+from engine.fem.ccx import ccx_version
+from engine.fem.plate_deck import ELEMENT_TYPE, G_INCH, _is_isotropic, polygon_centroid, resolve_inplane, tow_path
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_OUT = REPO / "tests" / "data" / "plate_fe_reference.json"

@@ -51,7 +51,7 @@ __all__ = ["ElementGroup", "material_dict", "skin_groups", "member_groups", "cor
 
 
 def material_dict(m) -> dict:
-    """A spec Material (or dict) as the dict of engine.fem.calculix_plate._mat_lines."""
+    """A spec Material (or dict) as the dict of engine.fem.plate_deck._mat_lines."""
     if isinstance(m, dict):
         return dict(m)
     return {k: getattr(m, k) for k in ("E1", "E2", "G12", "nu12", "G13", "G23", "density", "name")}

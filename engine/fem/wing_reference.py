@@ -38,8 +38,8 @@ from pathlib import Path
 import numpy as np
 
 from engine.design.presets import load_design
-from engine.fem.calculix_plate import ccx_version
 from engine.fem.calculix_wing import solve_wing
+from engine.fem.ccx import ccx_version
 from engine.fem.compare import compare, ritz_side
 
 REPO = Path(__file__).resolve().parents[2]

@@ -4,14 +4,20 @@ Units: inches and degrees; axes x aft, y outboard (root at y = 0), z up.
 
 * :mod:`.airfoil`      - ``Airfoil`` interface, ``NACA4``, ``Selig``, ``Box``,
   ``ScaledAirfoil``, ``blend``, ``airfoil_from_spec``
-* :mod:`.planform`     - ``Segment``, ``Planform`` (+ ``to_dict``/``from_dict``),
-  ``henson_uniform``, ``henson_swept``, ``business_jet``
+* :mod:`.segment`      - ``Segment`` (one trapezoid) and its design-file form
+* :mod:`.planform`     - ``Planform`` (+ ``to_dict``/``from_dict``), ``TWIST_AXIS``
+* :mod:`.reference_planforms` - ``henson_uniform``, ``henson_swept``, ``business_jet``
 * :mod:`.substructure` - ``Member``, ``Spars``, ``Ribs``, spar/rib lines, web heights,
   cap offsets, ``skin_panels``
-* :mod:`.vsp`          - ``read_degengeom``, ``wing_from_degengeom``, ``import_vsp``
+* :mod:`.degengeom`    - ``read_degengeom`` (the DegenGeom CSV reader), ``Component``,
+  ``Plate``, ``DegenGeomError``
+* :mod:`.vsp`          - ``wing_from_degengeom``, ``import_vsp``
 """
 from .airfoil import NACA4, Airfoil, Blended, Box, ScaledAirfoil, Selig, airfoil_from_spec, blend, cosine_spacing
-from .planform import TWIST_AXIS, Planform, Segment, business_jet, henson_swept, henson_uniform
+from .degengeom import Component, DegenGeomError, Plate, read_degengeom
+from .planform import TWIST_AXIS, Planform
+from .reference_planforms import business_jet, henson_swept, henson_uniform
+from .segment import Segment
 from .substructure import (
                       Member,
                       Ribs,
@@ -28,7 +34,7 @@ from .substructure import (
                       web_extent,
                       web_height,
 )
-from .vsp import Component, DegenGeomError, Plate, import_vsp, read_degengeom, wing_from_degengeom
+from .vsp import import_vsp, wing_from_degengeom
 
 __all__ = [
     "Airfoil", "NACA4", "Selig", "Box", "ScaledAirfoil", "Blended", "blend", "airfoil_from_spec",

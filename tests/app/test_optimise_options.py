@@ -115,22 +115,23 @@ def test_one_layer_thickness_limit_counts_the_thinnest_ply(dash_app):
 
 
 def test_engine_option_errors_are_invalid_options(dash_app):
+    import app.optimise_views as opt_views
     import app.pages.optimise as opt
     from engine.sizing import SizingOptions
 
     with pytest.raises(ValueError) as info:     # what SizingOptions says of a bad option
         SizingOptions(theta_bounds=(10.0, 10.0))
-    error, status = opt.failure(info.value)
+    error, status = opt_views.failure(info.value)
     assert "Invalid design or options:" in str(error) and "theta_bounds" in str(error)
     assert status == "Failed."
-    error, status = opt.failure(opt.FormError("t_min must be > 0 in"))
+    error, status = opt_views.failure(opt.FormError("t_min must be > 0 in"))
     assert "Check the inputs:" in str(error) and status == "Not run."
-    error, _ = opt.failure(RuntimeError("boom"))
+    error, _ = opt_views.failure(RuntimeError("boom"))
     assert "The optimisation failed:" in str(error) and "RuntimeError: boom" in str(error)
 
 
 def test_result_panel_shows_aero_cases_and_buckling(dash_app):
-    import app.pages.optimise as opt
+    import app.optimise_views as opt_views
 
     res = {"converged": True, "feasible": True, "message": "Optimization terminated successfully",
            "weight": 500.0, "weight_breakdown": {"upper": 250.0, "lower": 250.0},
@@ -143,7 +144,7 @@ def test_result_panel_shows_aero_cases_and_buckling(dash_app):
                            "buckling_min_factor": 2.2516},
            "active": ["strain"], "variables": {"family": "UD", "angles": {}},
            "seconds": 2.0, "iterations": 7}
-    text = str(opt.result_panel(res))
+    text = str(opt_views.result_panel(res))
     assert "+2.5 g trimmed (elastic aero)" in text and "+7.349" in text and "56,250" in text
     assert "α (deg)" in text and "Lift (lbf)" in text
     assert "L ≥ 22,500 lbf" in text and "29,745" in text
@@ -151,7 +152,7 @@ def test_result_panel_shows_aero_cases_and_buckling(dash_app):
     # no aerodynamic cases, no buckling: neither shows
     res["constraints"] = {"max": {"strain": -0.01}, "aero": [], "lift": None,
                           "buckling_min_factor": None}
-    text = str(opt.result_panel(res))
+    text = str(opt_views.result_panel(res))
     assert "opt-aero" not in text and "buckling factor" not in text
 
 

@@ -22,9 +22,10 @@ SCREENSHOT = os.environ.get("STEERWING_OPTIMISE_SCREENSHOT", "/tmp/steerwing-opt
 
 
 def test_inputs_are_checked(dash_app):
+    import app.optimise_layout as opt_layout
     import app.pages.optimise as opt
 
-    assert opt.DEFAULT_PRESET in opt.wing_presets()
+    assert opt_layout.DEFAULT_PRESET in opt_layout.wing_presets()
     assert opt.parse_load_factors("2.5, -1") == (2.5, -1.0)
     assert opt.parse_load_factors("  ") == ()
     design, o = opt.check_inputs("henson-tow-steered-wing", "UD", 1, 60, 30, 10, ["strain"], "", [],
@@ -53,35 +54,35 @@ def test_inputs_are_checked(dash_app):
 
 
 def test_history_csv_and_apply_link(dash_app):
-    import app.pages.optimise as opt
+    import app.optimise_views as opt_views
     from app.designs import files
 
-    rows = [opt.history_row({"iteration": 1, "weight": 10.0, "max_constraint": {"strain": -0.5},
+    rows = [opt_views.history_row({"iteration": 1, "weight": 10.0, "max_constraint": {"strain": -0.5},
                              "time_s": 0.1})]
-    text = opt.history_csv(rows)
+    text = opt_views.history_csv(rows)
     assert text.splitlines()[0].startswith("Iteration,Weight (lb)")
     assert text.splitlines()[1].startswith("1,10.0,-0.5")
     design = {"kind": "wing", "name": "x"}
-    href = opt.apply_href(design)
+    href = opt_views.apply_href(design)
     assert href.startswith("/design?d=") and files.decode_design(href.split("d=", 1)[1]) == design
 
 
 def test_a_failed_result_says_so(dash_app):
-    import app.pages.optimise as opt
+    import app.optimise_views as opt_views
 
     res = {"converged": False, "feasible": False, "message": "infeasible: max g = 0.2; Iteration limit reached",
            "weight": 12.0, "weight_breakdown": {"upper": 6.0, "lower": 6.0},
            "constraints": {"max": {"strain": 0.2, "linear": None}}, "active": ["strain"],
            "variables": {"family": "VAT", "angles": {"upper": [10.0, -20.0], "lower": [10.0, -20.0]}},
            "seconds": 3.0, "iterations": 5}
-    text = str(opt.result_panel(res))
+    text = str(opt_views.result_panel(res))
     assert "Infeasible:" in text and "Iteration limit reached" in text and "not an optimum" in text
-    assert "bad" in str(opt.result_panel(res)[0].className)
+    assert "bad" in str(opt_views.result_panel(res)[0].className)
     res.update(feasible=True, message="Iteration limit reached")
-    assert "NOT converged:" in str(opt.result_panel(res))
-    assert "θ1 -20.0°" in str(opt.result_panel(res))
+    assert "NOT converged:" in str(opt_views.result_panel(res))
+    assert "θ1 -20.0°" in str(opt_views.result_panel(res))
     res.update(converged=True, message="Optimization terminated successfully")
-    assert str(opt.result_panel(res)[0].className) == "opt-verdict ok"
+    assert str(opt_views.result_panel(res)[0].className) == "opt-verdict ok"
 
 
 
@@ -150,7 +151,10 @@ def test_optimise_page_runs_and_cancels(dash_duo, dash_app):
     assert len(rows) >= 1 and rows[0].text == "1"
     _screenshot(dash_duo, SCREENSHOT.replace(".png", "-converged.png"))
     w = float(re.search(r"[\d.]+", dash_duo.find_element("#opt-weight").text).group())
-    assert 100 < w < 1000
+    # no aero loads: the preset's pressure cases leave the skins at the one-layer laminate
+    # gauge, 0.020 in (dissertation 6.2): both skins x 10,272 in^2 x 0.020 in x 0.058 lb/in^3
+    floor = 2 * 192 * (72 + 35) / 2 * 0.020 * 0.058
+    assert floor * 0.999 < w < 1000
     upper, lower = (float(v) for v in re.findall(
         r"(?:upper|lower) ([\d.]+)", dash_duo.find_element("#opt-weight + .stat-detail").text))
     assert abs(upper + lower - w) < 0.02 and abs(upper - lower) < 0.01  # linked skins

@@ -165,7 +165,8 @@ def test_trades_page_sweep_and_export(dash_duo, dash_app):
     assert "Min buckling factor" in headers and "α per aero case (deg)" in headers
     weights = [float(c.text) for c in
                dash_duo.find_elements("#trade-table td[data-dash-column='weight_total_lb']")]
-    assert all(100 < w < 1000 for w in weights) and abs(weights[0] - weights[1]) < 0.01 * weights[0]
+    floor = 2 * 192 * (72 + 35) / 2 * 0.020 * 0.058      # both skins at the one-layer gauge, 0.020 in
+    assert all(floor * 0.999 < w < 1000 for w in weights) and abs(weights[0] - weights[1]) < 0.01 * weights[0]
     traces = dash_duo.driver.execute_script(
         "const g = document.querySelector('#trade-fig .js-plotly-plot');"
         "return g && g.data ? g.data.map(t => [t.name, t.x.length]) : null;")

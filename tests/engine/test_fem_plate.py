@@ -28,17 +28,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.fem.calculix_plate import (
-    BUCKLE_ACCEPT,
-    PlateMesh,
-    buckling_load_estimate,
-    edge_forces,
-    laminate_abd,
-    ply_angle,
-    resolve_inplane,
-    solve_plate,
-    write_plate_inp,
-)
+from engine.fem.calculix_plate import BUCKLE_ACCEPT, buckling_load_estimate, laminate_abd, solve_plate
+from engine.fem.plate_deck import PlateMesh, edge_forces, ply_angle, resolve_inplane, write_plate_inp
 
 HAVE_CCX = shutil.which("ccx") is not None
 needs_ccx = pytest.mark.skipif(not HAVE_CCX, reason="CalculiX (ccx) not on PATH; apt-get install calculix-ccx")

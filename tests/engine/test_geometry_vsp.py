@@ -19,7 +19,8 @@ import numpy as np
 import pytest
 
 from engine.geometry import NACA4, Planform, airfoil_from_spec, blend, cosine_spacing
-from engine.geometry.vsp import STICK_NODE_COLUMNS, DegenGeomError, import_vsp, read_degengeom, wing_from_degengeom
+from engine.geometry.degengeom import STICK_NODE_COLUMNS, DegenGeomError, read_degengeom
+from engine.geometry.vsp import import_vsp, wing_from_degengeom
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "vsp"
 ROOT, TIP = NACA4("2208", closed_te=True), NACA4("1206", closed_te=True)

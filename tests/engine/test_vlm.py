@@ -59,7 +59,9 @@ from engine.aero import vlm as vlm_mod
 from engine.aero.influence import horseshoe_velocity
 from engine.aero.vlm import VortexLattice
 from engine.geometry.airfoil import NACA4
-from engine.geometry.planform import Planform, Segment, business_jet
+from engine.geometry.planform import Planform
+from engine.geometry.reference_planforms import business_jet
+from engine.geometry.segment import Segment
 
 # -- helpers -----------------------------------------------------------------------------
 
