@@ -23,7 +23,7 @@ def static(Kf, F: np.ndarray) -> np.ndarray:
     return cho_solve(Kf, F, check_finite=False)
 
 
-def modes(K: np.ndarray, M: np.ndarray, n: int, refine: bool = False):
+def modes(K: np.ndarray, M: np.ndarray, n: int, refine: bool = False, Kf=None):
     """Lowest n eigenpairs of K phi = omega^2 M phi.
 
     Returns (omega^2 (n,), phi (nfree, n)) with phi M-orthonormal.  The dense solver's
@@ -31,12 +31,13 @@ def modes(K: np.ndarray, M: np.ndarray, n: int, refine: bool = False):
     relative error of 1e-9 or so on the lowest modes; ``refine`` applies one step of
     subspace inverse iteration (K^-1 M on the n vectors, then a Rayleigh-Ritz
     projection), which recovers nearly full relative precision (needed when
-    eigenvalues are differenced).
+    eigenvalues are differenced).  ``Kf``: K's factor from `factor`, if the caller has it.
+    LinAlgError when M is not positive definite.
     """
     n = min(int(n), K.shape[0])
     lam, phi = eigh(K, M, subset_by_index=[0, n - 1], check_finite=False, driver="gvx")
     if refine:
-        psi = cho_solve(factor(K), M @ phi, check_finite=False)
+        psi = cho_solve(Kf if Kf is not None else factor(K), M @ phi, check_finite=False)
         Kp, Mp = psi.T @ K @ psi, psi.T @ M @ psi
         lam, a = eigh(0.5 * (Kp + Kp.T), 0.5 * (Mp + Mp.T))
         phi = psi @ a
