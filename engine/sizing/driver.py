@@ -1,6 +1,8 @@
 """The sizing driver: minimum skin weight with scipy's SLSQP on a `SizingProblem`, with
-exact gradients, live history, cancellation, restarts after a failed subproblem, and
-the result's feasibility, active constraints and weight breakdown (lb).
+exact gradients, live history, cancellation, restarts after a failed subproblem; the
+active-set refinement against an independent dense verification (strain between the
+check points, gauge, panel-order convergence); and the result's feasibility, active
+constraints and weight breakdown (lb).
 """
 from __future__ import annotations
 
@@ -9,26 +11,23 @@ import time
 import numpy as np
 from scipy.optimize import minimize
 
+from . import constraints as CN
 from .options import Cancelled, SizingOptions, SizingResult
 from .problem import SizingProblem
+from .verify import verify
 
 SLSQP_RESTART = {4, 6, 8}     # incompatible constraints, singular LSQ matrix, positive directional derivative
 
 
-def optimize(design, options: SizingOptions | None = None, callback=None, x0=None) -> SizingResult:
-    """Minimise skin weight with SLSQP.  `callback(record)` is called after every
-    iteration with the history record; raising `Cancelled` stops the run (the result
-    then says so)."""
-    t0 = time.perf_counter()
-    prob = SizingProblem(design, options)
+def _slsqp(prob, x, history, callback, t0, nit0: int = 0):
+    """One SLSQP run from x on the problem as it stands (restarted with a fresh Hessian
+    after a failed subproblem).  Returns (x, success, message, iterations)."""
     o = prob.opts
-    x = prob.initial_x() if x0 is None else np.asarray(x0, float)
     w0 = max(prob.weight(x), 1e-9)
     scale = np.ones(prob.nx)
     if prob.n_ang:
         scale[prob.n_t:] = 30.0                             # angles in units of 30 deg
     A, lb = prob.linear_constraints()
-    history = []
 
     def unpack(z):
         return z * scale
@@ -40,12 +39,10 @@ def optimize(design, options: SizingOptions | None = None, callback=None, x0=Non
         return prob.weight_gradient() * scale / w0
 
     def g(z):
-        r = prob.evaluate(unpack(z))
-        return -r["g"]
+        return -prob.evaluate(unpack(z))["g"]
 
     def dg(z):
-        r = prob.evaluate(unpack(z))
-        return -r["dg"] * scale[None, :]
+        return -prob.evaluate(unpack(z))["dg"] * scale[None, :]
 
     def record(z):
         xx = unpack(z)
@@ -59,42 +56,165 @@ def optimize(design, options: SizingOptions | None = None, callback=None, x0=Non
     cons = [{"type": "ineq", "fun": g, "jac": dg},
             {"type": "ineq", "fun": lambda z: A @ unpack(z) - lb, "jac": lambda z: A * scale[None, :]}]
     bnds = [(lo / s, hi / s) for (lo, hi), s in zip(prob.bounds(), scale)]
-    message, cancelled = "", False
-    try:
-        z, nit, restarts = x / scale, 0, 0
-        while True:
-            res = minimize(f, z, jac=df, method="SLSQP", bounds=bnds, constraints=cons, callback=record,
-                           options={"maxiter": max(o.maxiter - nit, 1), "ftol": o.ftol})
-            nit += int(res.nit)
-            # SLSQP's quadratic subproblem can fail far from the optimum (incompatible
-            # linearised constraints, a failed line search, a singular LSQ matrix) with a
-            # quasi-Newton Hessian gone stale: restart from where it stopped with a fresh one
-            if res.success or res.status not in SLSQP_RESTART or restarts >= o.restarts or nit >= o.maxiter:
+    z, nit, restarts = np.clip(x / scale, [b[0] for b in bnds], [b[1] for b in bnds]), 0, 0
+    budget = max(o.maxiter - nit0, 1)
+    while True:
+        res = minimize(f, z, jac=df, method="SLSQP", bounds=bnds, constraints=cons, callback=record,
+                       options={"maxiter": max(budget - nit, 1), "ftol": o.ftol})
+        nit += int(res.nit)
+        # SLSQP's quadratic subproblem can fail far from the optimum (incompatible
+        # linearised constraints, a failed line search, a singular LSQ matrix) with a
+        # quasi-Newton Hessian gone stale: restart from where it stopped with a fresh one
+        if res.success or res.status not in SLSQP_RESTART or restarts >= o.restarts or nit >= budget:
+            break
+        restarts += 1
+        z = res.x
+    message = str(res.message) + (f" (after {restarts} restart{'s' if restarts > 1 else ''})" if restarts else "")
+    return unpack(res.x), bool(res.success), message, nit
+
+
+def _spread(xi, eta, g, n: int, gap: float = 0.08):
+    """Up to n of the points, worst first, no two closer than `gap` in (xi, eta)."""
+    out = []
+    for k in np.argsort(-g):
+        if all(abs(xi[k] - a) + abs(eta[k] - b) > gap for a, b in out):
+            out.append((float(xi[k]), float(eta[k])))
+            if len(out) >= n:
                 break
-            restarts += 1
-            z = res.x
-        xopt, success = unpack(res.x), bool(res.success)
-        message = str(res.message) + (f" (after {restarts} restart{'s' if restarts > 1 else ''})" if restarts else "")
+    return out
+
+
+REFINE_POINTS = 48            # strain (and gauge) points added per refinement round
+
+
+def optimize(design, options: SizingOptions | None = None, callback=None, x0=None) -> SizingResult:
+    """Minimise skin weight with SLSQP, then make the answer signable.
+
+    After each SLSQP run the sized design file is re-analysed independently on a dense
+    grid (`engine.sizing.verify`): where the strain exceeds the allowable between the
+    check points, the worst points are added to the strain constraint and SLSQP restarts
+    from where it stopped (active-set refinement, up to `refine_rounds`); where the panel
+    buckling factors move more than `panel_convergence` from order p to p + 2, the panel
+    order is raised by 2 and SLSQP restarts.  `feasible` and the reported strain and
+    buckling maxima come from the final verification.  `callback(record)` is called after
+    every iteration with the history record; raising `Cancelled` stops the run (the
+    result then says so)."""
+    t0 = time.perf_counter()
+    prob = SizingProblem(design, options)
+    o = prob.opts
+    x = prob.initial_x() if x0 is None else np.asarray(x0, float)
+    history, rounds = [], []
+    cancelled, nit, verification = False, 0, None
+    try:
+        xopt, success, message, n = _slsqp(prob, x, history, callback, t0)
+        nit += n
+        for rnd in range(o.refine_rounds + 1):
+            verification = verify(prob.sized_design(xopt), o, prob.flight_weight, skins=o.strain_skins,
+                                  grid=o.verify_grid, tol=o.verify_tol,
+                                  panel_order=prob.panel_order if o.buckling else None)
+            if rnd == o.refine_rounds or nit >= o.maxiter:
+                break
+            step = _refine(prob, verification, xopt)
+            if not step:
+                break
+            rounds.append(step)
+            xopt, success, message, n = _slsqp(prob, xopt, history, callback, t0, nit)
+            nit += n
     except Cancelled:
         cancelled = True
         xopt = np.array(history[-1]["x"]) if history else x
-        message, success, nit = "cancelled by the user", False, len(history)
+        message, success = "cancelled by the user", False
+        nit = len(history)
+    if verification is None or cancelled:
+        verification = verify(prob.sized_design(xopt), o, prob.flight_weight, skins=o.strain_skins,
+                              grid=o.verify_grid, tol=o.verify_tol,
+                              panel_order=prob.panel_order if o.buckling else None)
+    points = verification.pop("_points")
     r = prob.evaluate(xopt, grad=False)
+    A, lb = prob.linear_constraints()
     lin = A @ xopt - lb
     gmax = max(float(r["g"].max()) if len(r["g"]) else -np.inf, float(-lin.min()) if len(lin) else -np.inf)
-    feasible = gmax <= 1e-4
+    feasible = gmax <= 1e-4 and verification["passed"]
     active = _active(r, lin)
     breakdown = {surf: sum(prob.mix[il] @ (prob.thickness_coeffs(xopt).reshape(len(prob.groups), -1) @ prob.w_unit)
                            for il, (s, _) in enumerate(prob.layers) if s == surf) for surf in ("upper", "lower")}
+    mx = _max_by_type(r) | {"linear": float(-lin.min()) if len(lin) else None}
+    if o.strain:
+        mx["strain_check_points"], mx["strain"] = mx.get("strain"), verification["strain"]["max_g"]
+    buck = verification.get("buckling")
+    if buck:
+        mx["buckling_at_order"], mx["buckling"] = mx.get("buckling"), 1.0 - buck["min_factor"]
+    why = []
+    if gmax > 1e-4:
+        why.append(f"the constraints cannot all be met (max g = {gmax:.3g})")
+    if not verification["passed"]:
+        why.append("the dense verification fails: " + _verification_failure(verification))
+    extra = (f"; {len(rounds)} refinement round{'s' if len(rounds) != 1 else ''}" if rounds else "")
+    added = tuple((float(a), float(b)) for a, b in zip(prob.pts.xi[prob.n_check_base:], prob.pts.eta[prob.n_check_base:]))
+    del points
     return SizingResult(
         x=xopt, variables=prob.describe(xopt), weight=prob.weight(xopt), weight_breakdown=breakdown,
-        constraints={"max": _max_by_type(r) | {"linear": float(-lin.min()) if len(lin) else None},
-                     "cases": prob.case_names, "flutter": r.get("flutter"), "aero": r.get("aero") or [],
-                     "lift": r.get("lift"), "buckling_min_factor": r.get("buckling_min_factor")},
+        constraints={"max": mx, "cases": prob.case_names, "flutter": r.get("flutter"), "aero": r.get("aero") or [],
+                     "lift": r.get("lift"),
+                     "buckling_min_factor": buck["min_factor"] if buck else r.get("buckling_min_factor")},
         active=active, converged=success and feasible and not cancelled, feasible=feasible,
-        message=("infeasible: the constraints cannot all be met (max g = %.3g); " % gmax if not feasible else "")
-        + str(message), iterations=nit, history=history, seconds=time.perf_counter() - t0,
-        design=prob.sized_design(xopt))
+        message=("infeasible: " + "; ".join(why) + "; " if why else "") + str(message) + extra,
+        iterations=nit, history=history, seconds=time.perf_counter() - t0,
+        design=prob.sized_design(xopt), verification=verification, refinement=rounds,
+        strain_points=added, panel_order=prob.panel_order if o.buckling else None)
+
+
+def _refine(prob, ver, x) -> dict | None:
+    """One active-set step from a verification: strain points where the dense check
+    exceeds the tolerance, gauge points where a layer is below the gauge, a higher panel
+    order where the buckling factors have not converged.  None when nothing is to do."""
+    o = prob.opts
+    step = {}
+    xi, eta, g, _ = ver["_points"]
+    if o.strain and ver["strain"]["max_g"] > o.verify_tol:
+        viol = g > o.verify_tol
+        pts = _spread(xi[viol], eta[viol], g[viol], REFINE_POINTS)
+        if pts and prob.add_strain_points(*np.array(pts).T):
+            step["strain_points"] = pts
+            step["max_g_before"] = ver["strain"]["max_g"]
+    gauge = ver["gauge"]
+    if gauge["min_g"] > o.verify_tol or gauge["negative_layer"]:
+        nx, ny = o.verify_grid
+        GX, GE = np.meshgrid(np.linspace(-1, 1, nx), np.linspace(-1, 1, ny), indexing="ij")
+        gx, ge = GX.ravel(), GE.ravel()
+        tc = prob.thickness_coeffs(x).reshape(len(prob.groups), -1)
+        low = np.argsort((CN.gauge_rows(o.nt, gx, ge) @ tc.T).min(axis=1))[:REFINE_POINTS]
+        prob.add_gauge_points(gx[low], ge[low])
+        step["gauge_points"] = [(float(gx[k]), float(ge[k])) for k in low]
+    buck = ver.get("buckling")
+    # raise the panel order while the factors still move, or while the design that is
+    # buckling-feasible at order p is not at p + 2
+    unconverged = buck and o.panel_convergence is not None and buck["max_change"] > o.panel_convergence
+    short = buck and buck["min_factor"] < 1.0 - o.verify_tol
+    if (unconverged or short) and prob.panel_order + 2 <= o.panel_order_max:
+        step["panel_order"] = (prob.panel_order, prob.panel_order + 2)
+        step["buckling_change"] = buck["max_change"]
+        step["buckling_min_factor"] = buck["min_factor"]
+        prob.set_panel_order(prob.panel_order + 2)
+    return step or None
+
+
+def _verification_failure(ver) -> str:
+    parts = []
+    s = ver["strain"]
+    if s["max_g"] > ver["tol"]:
+        w = s["worst"]
+        parts.append(f"strain {100 * s['max_g']:+.2f} % over the allowable ({w['layer']}, {w['case']}, "
+                     f"x = {w['x']:.1f} in, y = {w['y']:.1f} in)")
+    g = ver["gauge"]
+    if g["min_g"] > ver["tol"] or g["negative_layer"]:
+        parts.append(f"a layer below the {g['rule']} gauge (min {g['min_layer']:.4g} in)")
+    if g["max_g"] > ver["tol"]:
+        parts.append(f"laminate thicker than t_max ({g['max_laminate']:.4g} > {g['t_max']:.4g} in)")
+    b = ver.get("buckling")
+    if b and b["min_factor"] < 1.0 - ver["tol"]:
+        parts.append(f"panel buckling factor {b['min_factor']:.4f} at order {b['check_order']}")
+    return ", ".join(parts)
 
 
 def _max_by_type(r) -> dict:

@@ -60,8 +60,15 @@ class SizingOptions:
     lift_factor: float | None = None            # lift requirement of the alpha cases: L >= n W / 2
     use_design_loads: bool = True
     n_modes: int = 8
-    check_points: tuple = (5, 8)                # chordwise x spanwise strain points in the box
-    panel_order: int = 7                        # Ritz order of the skin-panel buckling models (k within 0.1 %)
+    check_points: tuple = (9, 12)               # chordwise x spanwise strain points over the whole planform
+    strain_points: tuple = ()                   # extra strain check points ((xi, eta), ...)
+    strain_skins: tuple = ("upper", "lower")    # skins whose strain is constrained and verified
+    panel_order: int = 7                        # starting Ritz order of the skin-panel buckling models
+    panel_convergence: float | None = 0.01      # raise the panel order by 2 until factors move less
+    panel_order_max: int = 15                   # than this from p to p + 2 (None: keep panel_order)
+    refine_rounds: int = 4                      # active-set rounds: verify densely, add violated points, re-solve
+    verify_grid: tuple = (31, 41)               # chordwise x spanwise points of the dense verification
+    verify_tol: float = 1e-3                    # verified g <= this (0.1 % of an allowable) to be feasible
     maxiter: int = 100
     ftol: float = 1e-6
     restarts: int = 2                           # SLSQP restarts after a failed subproblem / line search
@@ -106,6 +113,14 @@ class SizingOptions:
             raise ValueError(f"ks_rho must be > 0, got {self.ks_rho}")
         if not (isinstance(self.restarts, int) and self.restarts >= 0):
             raise ValueError(f"restarts must be a whole number >= 0, got {self.restarts!r}")
+        if not set(self.strain_skins) <= {"upper", "lower"} or not self.strain_skins:
+            raise ValueError(f"strain_skins must be a non-empty subset of ('upper', 'lower'), got {self.strain_skins!r}")
+        if not (isinstance(self.refine_rounds, int) and self.refine_rounds >= 0):
+            raise ValueError(f"refine_rounds must be a whole number >= 0, got {self.refine_rounds!r}")
+        if self.panel_convergence is not None and not self.panel_convergence > 0:
+            raise ValueError(f"panel_convergence must be > 0 (or None), got {self.panel_convergence}")
+        if not self.verify_tol > 0:
+            raise ValueError(f"verify_tol must be > 0, got {self.verify_tol}")
         if self.ply_drop is not None and not self.ply_drop > 0:
             raise ValueError(f"ply_drop must be > 0 in/in (or None), got {self.ply_drop}")
 
@@ -125,10 +140,16 @@ class SizingResult:
     history: list
     seconds: float
     design: dict
+    verification: dict = field(default_factory=dict)   # the dense re-check (`engine.sizing.verify`)
+    refinement: list = field(default_factory=list)     # active-set rounds: points added, panel order
+    strain_points: tuple = ()                          # the check points added by the refinement
+    panel_order: int | None = None                     # the converged panel order (buckling)
 
     def to_dict(self) -> dict:
         return {"variables": self.variables, "weight": self.weight, "weight_breakdown": self.weight_breakdown,
                 "constraints": self.constraints, "active": self.active, "converged": self.converged,
                 "feasible": self.feasible, "message": self.message, "iterations": self.iterations,
                 "history": self.history, "seconds": self.seconds, "design": self.design,
+                "verification": self.verification, "refinement": self.refinement,
+                "strain_points": [list(p) for p in self.strain_points], "panel_order": self.panel_order,
                 "units": {"weight": "lb", "angles": "deg", "thickness": "in"}}

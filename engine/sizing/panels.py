@@ -15,7 +15,7 @@ import numpy as np
 from ..geometry.substructure import Ribs, Spars
 from ..structures.laminate import SHEAR_CORRECTION
 from ..structures.materials import qbar, qbar_shear
-from ..structures.panels import PanelSet, panel_geometries
+from ..structures.panels import cached_panel_set, panel_geometries
 from ..structures.ritz.assembly import STRAIN_TERMS
 from . import constraints as CN
 from .stiffness import _dqbar, _dqbar_shear
@@ -32,7 +32,8 @@ class PanelBuckling:
         st = self.design.structure
         spars = Spars(st.spars.count, st.spars.positions)
         ribs = Ribs(st.ribs.count, st.ribs.positions) if st.ribs else Ribs(0)
-        self.pset = PanelSet(panel_geometries(self.pf, spars, ribs), order=self.opts.panel_order)
+        self.panel_order = self.opts.panel_order
+        self.pset = cached_panel_set(panel_geometries(self.pf, spars, ribs), order=self.panel_order)
         T = self.cons.T
         ops, rows, ys = [], [], []
         for k, pg in enumerate(self.pset.panels):
@@ -51,6 +52,13 @@ class PanelBuckling:
             rows.append(CN.gauge_rows(self.opts.nt, xi, eta))               # thickness rows (pts, nc)
             ys.append(qf.y)
         self.p_ops, self.p_rows, self.p_y = ops, rows, ys
+
+    def set_panel_order(self, order: int):
+        """Re-mesh every panel's buckling model at Ritz order `order` (the averaging points,
+        and so the strain operators, do not depend on it)."""
+        self.panel_order = int(order)
+        self.pset = cached_panel_set(self.pset.panels, order=self.panel_order)
+        self._cache_x = self._cache = None
 
     def panel_buckling(self, x, Qr, dQ=None):
         """Lowest buckling factor of every panel for every load case, (ncase, npanels);

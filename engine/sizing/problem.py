@@ -94,11 +94,13 @@ class SizingProblem(SkinVariables, StiffnessSensitivities, PanelBuckling, Respon
             for k in range(len(self.angle_skins)):
                 x[self.n_t + 2 * k:self.n_t + 2 * k + 2] = (st.upper.theta0, st.upper.theta1)
         A, lb = self.linear_constraints()
+        gauge = self.linear_kinds == "gauge"     # scaling the thickness up helps these rows only
         for _ in range(12):
-            lin = A @ x - lb
+            lin = (A @ x - lb)[gauge]
             r = self.evaluate(x, grad=False)
             gmax = float(r["g"].max()) if len(r["g"]) else -1.0
             if gmax <= -0.02 and (not len(lin) or lin.min() >= 0):
                 break
-            x[:self.n_t] *= 1.0 + max(gmax, 0.0) + 0.1
+            # strains fall roughly as 1 / t: scale by the worst ratio at once, 10 % over
+            x[:self.n_t] *= (1.0 + max(gmax, 0.0)) * 1.1
         return x

@@ -13,11 +13,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.linalg import LinAlgError
 
 from ..aeroelastic.divergence import DivergenceError
 from ..aeroelastic.operators import AeroCase, AeroOperators
 from ..design.flight import flight_condition
-from ..geometry.substructure import Spars
 from ..structures.allowables import strain_constraint_gradients, strain_constraints
 from ..structures.from_design import load_vector
 from ..structures.materials import strain_to_material
@@ -69,13 +69,28 @@ class Responses:
         self.Fr = np.column_stack(F) if F else np.zeros((self.cons.nfree, 0))
 
     def _check_points(self):
+        """Strain check points: an nx x ny grid over the whole planform (leading to trailing
+        edge, root to tip: the spar box and the skin bays ahead of and behind it), plus the
+        options' `strain_points` (xi, eta) and those the active-set refinement adds."""
         nx, ny = self.opts.check_points
-        st = self.design.structure
-        fr = Spars(st.spars.count, st.spars.positions).fractions if st.spars else np.array([0.1, 0.9])
-        xi = np.linspace(2 * fr.min() - 1, 2 * fr.max() - 1, nx)
-        eta = np.linspace(-1.0, 0.9, ny)
-        XI, ETA = np.meshgrid(xi, eta, indexing="ij")
-        qf = self.sp.points(XI.ravel(), ETA.ravel())
+        XI, ETA = np.meshgrid(np.linspace(-1.0, 1.0, nx), np.linspace(-1.0, 1.0, ny), indexing="ij")
+        xi, eta = XI.ravel(), ETA.ravel()
+        if self.opts.strain_points:
+            extra = np.asarray(self.opts.strain_points, float).reshape(-1, 2)
+            xi, eta = np.r_[xi, extra[:, 0]], np.r_[eta, extra[:, 1]]
+        self.n_check_base = len(xi)
+        self._set_strain_points(xi, eta)
+        # gauge and ply-percentage rows on the whole planform (the stiffness is integrated
+        # over all of it: a layer must not go below gauge ahead of or behind the box either)
+        g1 = np.linspace(-1.0, 1.0, max(2 * self.opts.nt[0] + 1, 5))
+        g2 = np.linspace(-1.0, 1.0, max(2 * self.opts.nt[1] + 1, 7))
+        GX, GE = np.meshgrid(g1, g2, indexing="ij")
+        self.gauge_xi_eta = (GX.ravel(), GE.ravel())
+        self.gauge_B = CN.gauge_rows(self.opts.nt, GX.ravel(), GE.ravel())   # (npts, nc)
+
+    def _set_strain_points(self, xi, eta):
+        """The reduced surface-strain operators E_surf (npts, 3, nfree) at (xi, eta)."""
+        qf = self.sp.points(np.asarray(xi, float), np.asarray(eta, float))
         self.pts = qf
         T = self.cons.T
         E = np.zeros((qf.npts, 8, self.sp.ndof))
@@ -86,12 +101,26 @@ class Responses:
         zl = self.sub.segments[0].z_lower(qf.x, qf.y)
         self.E_surf = {"upper": Er[:, :3] + zu[:, None, None] * Er[:, 3:6],
                        "lower": Er[:, :3] + zl[:, None, None] * Er[:, 3:6]}   # (npts, 3, nfree)
-        # gauge and ply-percentage rows on the whole planform (the stiffness is integrated
-        # over all of it: a layer must not go below gauge ahead of or behind the box either)
-        g1 = np.linspace(-1.0, 1.0, max(2 * self.opts.nt[0] + 1, 5))
-        g2 = np.linspace(-1.0, 1.0, max(2 * self.opts.nt[1] + 1, 7))
-        GX, GE = np.meshgrid(g1, g2, indexing="ij")
-        self.gauge_B = CN.gauge_rows(self.opts.nt, GX.ravel(), GE.ravel())   # (npts, nc)
+        self._cache_x = self._cache = None
+
+    def add_strain_points(self, xi, eta):
+        """Add strain check points (the active-set refinement); returns how many were new."""
+        old = np.column_stack([self.pts.xi, self.pts.eta])
+        new = np.column_stack([np.asarray(xi, float), np.asarray(eta, float)])
+        keep = [p for p in new if np.min(np.abs(old - p).sum(axis=1)) > 1e-9]
+        if not keep:
+            return 0
+        pts = np.vstack([old, keep])
+        self._set_strain_points(pts[:, 0], pts[:, 1])
+        return len(keep)
+
+    def add_gauge_points(self, xi, eta):
+        """Add gauge check points (where the verification found a layer below the gauge)."""
+        gx, ge = self.gauge_xi_eta
+        gx, ge = np.r_[gx, np.asarray(xi, float)], np.r_[ge, np.asarray(eta, float)]
+        self.gauge_xi_eta = (gx, ge)
+        self.gauge_B = CN.gauge_rows(self.opts.nt, gx, ge)
+        self._cache_x = self._cache = None
 
     def _responses(self, x, K, Kf):
         """Displacements Qr (nfree, ncase) of every load case — fixed loads first, then
@@ -152,10 +181,9 @@ class Responses:
         K, M = self.matrices(x)
         try:
             Kf = solvers.factor(K)
-            if o.flutter:
-                solvers.factor(M)
+            modes = solvers.modes(K, M, o.n_modes, refine=True, Kf=Kf) if o.flutter else None
             Qr, aero, dQ_of = self._responses(x, K, Kf)
-        except (solvers.MechanismError, TrimError, DivergenceError):
+        except (solvers.MechanismError, TrimError, DivergenceError, LinAlgError):
             if self._cache is None:
                 raise
             # a trial point with negative thickness somewhere (between gauge check points),
@@ -185,7 +213,7 @@ class Responses:
         if o.strain:
             gs, dgs = [], []
             for il, (surf, phi) in enumerate(self.layers):
-                if not np.any(self.mix[il]):
+                if not np.any(self.mix[il]) or surf not in o.strain_skins:
                     continue
                 ang = self.layer_angle(surf, phi, th, self.pts.y)
                 eps = np.einsum("pij,jc->pci", self.E_surf[surf], Qr)   # (npts, ncase, 3)
@@ -208,7 +236,7 @@ class Responses:
             out["strain_max"] = float(g.max())
         # flutter frequency separation
         if o.flutter:
-            lam, phi = solvers.modes(K, M, o.n_modes, refine=True)
+            lam, phi = modes
             q = self.cons.expand(phi)
             model_view = self.base
             labels = mode_labels([mode_participation(model_view, q[:, j]) for j in range(q.shape[1])])

@@ -79,12 +79,21 @@ class StiffnessSensitivities:
         th = self.angles_of(x)
         t = self.layer_thickness(x)
         K, M = self.sub.Kr.copy(), self.sub.Mr.copy()
-        for il, (surf, phi) in enumerate(self.layers):
-            if not np.any(self.mix[il]):
-                continue
-            C, inertia = self._unit_constitutive(surf, phi, th)
-            K += self.cons.reduce(self.sp.stiffness(C * t[il][:, None, None]))
-            M += self.cons.reduce(self.sp.mass(inertia * t[il][None, :]))
+        # all layers of a skin sit at one offset: sum their constitutive fields first and
+        # assemble each skin once (the assembly is linear in the field)
+        for surf in ("upper", "lower"):
+            C_skin, I_skin = None, None
+            for il, (s, phi) in enumerate(self.layers):
+                if s != surf or not np.any(self.mix[il]):
+                    continue
+                C, inertia = self._unit_constitutive(surf, phi, th)
+                C = C * t[il][:, None, None]
+                inertia = inertia * t[il][None, :]
+                C_skin = C if C_skin is None else C_skin + C
+                I_skin = inertia if I_skin is None else I_skin + inertia
+            if C_skin is not None:
+                K += self.cons.reduce(self.sp.stiffness(C_skin))
+                M += self.cons.reduce(self.sp.mass(I_skin))
         return K, M
 
     def _angle_weights(self):

@@ -122,7 +122,7 @@ class SkinVariables:
         o = self.opts
         B = self.gauge_B
         npt = B.shape[0]
-        rows, lbs = [], []
+        rows, lbs, kinds = [], [], []
         layer_rule = o.gauge_rule == "layer"
         for gi in range(len(self.groups)):
             R = np.zeros((npt, self.nx))
@@ -130,13 +130,16 @@ class SkinVariables:
             rows.append(R)
             share = min(v for v in self.groups[gi][1].values() if v > 0)   # the thinnest layer it feeds
             lbs.append(np.full(npt, self.t_min / share if layer_rule else 0.0))
+            kinds.append(np.full(npt, "gauge"))
         for surf in ("upper", "lower"):
             total = self._skin_total_rows(surf)
             if not layer_rule:
                 rows.append(total)
                 lbs.append(np.full(npt, self.t_min))
+                kinds.append(np.full(npt, "gauge"))
             rows.append(-total)
             lbs.append(np.full(npt, -o.t_max))
+            kinds.append(np.full(npt, "peak"))
         if o.ply_percent_bounds and o.n_layers == 4:
             PL, PU = o.ply_percent_bounds
             for sk_groups in self._skin_group_sets():
@@ -148,6 +151,7 @@ class SkinVariables:
                     tk[:, gi * self.nc:(gi + 1) * self.nc] = B * max(self.groups[gi][1].values())
                     rows += [tk - PL * tot, PU * tot - tk]
                     lbs += [np.zeros(B.shape[0]), np.zeros(B.shape[0])]
+                    kinds.append(np.full(2 * B.shape[0], "ply"))
         if o.ply_drop:
             d = CN.ply_drop_rows(o.nt, self.pts.xi, self.pts.eta, 2.0 / self.s)
             for gi in range(len(self.groups)):
@@ -155,6 +159,8 @@ class SkinVariables:
                 R[:, gi * self.nc:(gi + 1) * self.nc] = d
                 rows += [R, -R]
                 lbs += [np.full(d.shape[0], -o.ply_drop)] * 2
+                kinds.append(np.full(2 * d.shape[0], "ply drop"))
+        self.linear_kinds = np.concatenate(kinds)       # what each row is: gauge, peak, ply, ply drop
         return np.vstack(rows), np.concatenate(lbs)
 
     def _skin_total_rows(self, surf: str) -> np.ndarray:

@@ -6,6 +6,8 @@ for angles.  Differences use steps where the truncation error is far below those
 derivative of each variable; strain constraints switch formula where a strain changes
 sign, so kinks are avoided by comparing the dominant entries).
 """
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -60,7 +62,9 @@ def test_sizing_converges_to_a_kkt_point(family, n_layers, loads):
     res = optimize(d, opts)
     assert res.converged and res.feasible and "strain" in res.active
     assert res.history and res.history[-1]["weight"] == pytest.approx(res.weight, rel=1e-6)
-    p = SizingProblem(d, opts)
+    # the problem as the optimiser left it: its check points plus those the active-set
+    # refinement added against the dense verification
+    p = SizingProblem(d, replace(opts, strain_points=res.strain_points))
     r = p.evaluate(res.x)
     A, lb = p.linear_constraints()
     B = np.array(p.bounds())
@@ -138,4 +142,5 @@ def test_ks_aggregation_is_conservative_with_exact_gradients():
     b = optimize(d, SizingOptions(aggregate="ks", **kw))
     assert a.converged and b.converged
     assert a.weight * 0.999 <= b.weight <= 1.05 * a.weight
-    assert b.constraints["max"]["strain"] <= 1e-4 and "strain" in b.active
+    assert b.constraints["max"]["strain_check_points"] <= 1e-4 and "strain" in b.active
+    assert b.verification["strain"]["max_g"] <= b.verification["tol"]          # between the points too

@@ -1,0 +1,217 @@
+"""Independent verification of a sized design: what a reviewer re-checks before signing.
+
+The sized design *file* (not the optimiser's parametrisation) is rebuilt into a Ritz
+wing (`engine.structures.from_design.build_model`) and loaded with the same cases: the
+design's static load cases and the vortex-lattice cases (rigid or elastic, trimmed or
+at fixed alpha, through `engine.aeroelastic.operators` on the rebuilt wing).  Then:
+
+* strain of every layer of the checked skins at a dense grid of every segment
+  (`grid` = chordwise x spanwise points, default 31 x 41, leading to trailing edge and
+  root to tip: the spar box and the skin bays ahead of and behind it), every load case,
+  in material axes against the allowables: g = strain / (k allowable) - 1
+  (`engine.structures.allowables`); from the worst grid points a pattern search climbs to
+  the local maxima between them (to 1/32 of the grid spacing), so the reported maximum
+  is the field's, not the grid's; the worst point is reported with its layer, case and
+  position, and the maxima and grid points near the worst feed the optimiser's
+  active-set refinement;
+* the gauge rule and the peak thickness on the same grid;
+* panel buckling at the sizing's panel order p and at p + 2
+  (`engine.structures.panels`, smeared D = A h^2 / 12): the factors and their change
+  from p to p + 2 (convergence), on the panels that matter (lambda < `BUCKLING_RELEVANT`).
+
+Units: in, lbf, in/in; g and changes are fractions.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..aeroelastic.operators import AeroCase, AeroOperators
+from ..design import files as design_files
+from ..design.flight import flight_condition
+from ..geometry.substructure import Ribs, Spars
+from ..structures.allowables import strain_constraints
+from ..structures.from_design import build_model, load_vector, planform_of
+from ..structures.panels import cached_panel_set, panel_geometries, panel_states
+from ..structures.wing import legendre_field
+
+VERIFY_GRID = (31, 41)          # chordwise x spanwise points per segment
+BUCKLING_RELEVANT = 2.0         # panels whose factor is below this count for convergence
+
+
+def dense_grid(model, grid=VERIFY_GRID):
+    """(x, y, segment, xi, eta) of an n_xi x n_eta grid of every segment, edges included."""
+    nx, ny = grid
+    xs, ys, segs, xis, etas = [], [], [], [], []
+    for s, sp in enumerate(model.spaces):
+        XI, ETA = np.meshgrid(np.linspace(-1, 1, nx), np.linspace(-1, 1, ny), indexing="ij")
+        qf = sp.points(XI.ravel(), ETA.ravel())
+        xs.append(qf.x)
+        ys.append(qf.y)
+        segs.append(np.full(qf.npts, s))
+        xis.append(XI.ravel())
+        etas.append(ETA.ravel())
+    return tuple(np.concatenate(a) for a in (xs, ys, segs, xis, etas))
+
+
+def case_displacements(model, pf, design, opts, flight_weight):
+    """Displacements (ndof, ncase) of the sizing's load cases on `model`, and their names."""
+    Q, names = [], []
+    if opts.use_design_loads:
+        for c in design.load_cases:
+            Q.append(model.solve(load_vector(model, pf, c)))
+            names.append(c.name)
+    kind = opts.aero_loads
+    cases = [AeroCase(f"{n:+g} g trimmed ({kind} aero)", load_factor=float(n)) for n in opts.load_factors]
+    cases += [AeroCase(f"alpha {a:g} deg ({kind} aero)", alpha_deg=float(a)) for a in opts.alpha_cases]
+    if cases:
+        ops = AeroOperators(model, pf, flight_condition(design.flight))
+        sol = ops.solve_cases(model.Kr, cases, flight_weight, elastic=(kind == "elastic"))
+        Q += list(model.constraints.expand(sol["q"]).T)
+        names += [c.name for c in cases]
+    return np.column_stack(Q), names
+
+
+def _skin_thickness(model, surf, segs, xi, eta):
+    """Per layer of a skin, its thickness (nlayer, npts), in."""
+    out = []
+    for ly in model.layers:
+        if ly.surface != surf:
+            continue
+        t = np.zeros(len(segs))
+        for s in np.unique(segs):
+            m = segs == s
+            t[m] = legendre_field(ly.thickness[s], xi[m], eta[m])
+        out.append(t)
+    return np.array(out)
+
+
+def verify(sized: dict, opts, flight_weight: float | None, *, skins=("upper", "lower"),
+           grid=VERIFY_GRID, panel_order: int | None = None, tol: float = 1e-3) -> dict:
+    """The verification of the sized design file `sized` under the options `opts` (see
+    the module docstring).  Returns the JSON-ready report and, under ``"_points"``, the
+    dense points (xi, eta, g) at which the strain is within `tol` of the worst and above
+    -tol (for the refinement; not JSON)."""
+    d = design_files.from_dict(sized)
+    model = build_model(d)
+    pf = planform_of(d)
+    Q, names = case_displacements(model, pf, d, opts, flight_weight)
+    x, y, segs, xi, eta = dense_grid(model, grid)
+    allow = opts.allowables
+    g_pt, per_layer, worst = _strain_field(model, Q, names, x, y, allow, skins)
+    worst.update(xi=float(xi[worst["k"]]), eta=float(eta[worst["k"]]), segment=int(segs[worst["k"]]))
+    # between the grid points: climb from the worst few grid points to their local maxima
+    # (a 5 x 5 pattern around each, the step halved 5 times: 1/32 of the grid spacing)
+    peaks = _local_maxima(model, Q, names, allow, skins, xi, eta, segs, g_pt, grid)
+    for pk in peaks:
+        if pk["g"] > worst["g"]:
+            worst = pk
+    worst.pop("k", None)
+    strain = {"max_g": worst["g"], "max_strain_over_allowable": worst["g"] + 1.0, "worst": worst,
+              "grid": list(grid), "points": int(len(x)), "skins": list(skins), "cases": names,
+              "layers": per_layer}
+    # gauge rule and peak thickness on the same grid
+    t_min, rule = opts.gauge_min, opts.gauge_rule
+    gauge = {"rule": rule, "t_min": t_min, "t_max": opts.t_max, "min_layer": None, "min_laminate": None,
+             "max_laminate": None}
+    for surf in ("upper", "lower"):
+        t = _skin_thickness(model, surf, segs, xi, eta)
+        if not len(t):
+            continue
+        tot = t.sum(axis=0)
+        for key, v, pick in (("min_layer", t.min(), min), ("min_laminate", tot.min(), min),
+                             ("max_laminate", tot.max(), max)):
+            gauge[key] = float(v) if gauge[key] is None else float(pick(gauge[key], v))
+    floor = gauge["min_layer"] if rule == "layer" else gauge["min_laminate"]
+    gauge["min_g"] = float(1.0 - floor / t_min)                 # > 0: below the gauge
+    gauge["max_g"] = float(gauge["max_laminate"] / opts.t_max - 1.0)
+    gauge["negative_layer"] = bool(gauge["min_layer"] < -tol * t_min)
+    report = {"strain": strain, "gauge": gauge, "tol": tol}
+    if opts.buckling and panel_order is not None:
+        report["buckling"] = _buckling_check(model, d, pf, Q, names, panel_order)
+    ok = strain["max_g"] <= tol and gauge["min_g"] <= tol and gauge["max_g"] <= tol and not gauge["negative_layer"]
+    if "buckling" in report:
+        ok = ok and report["buckling"]["min_factor"] >= 1.0 - tol
+    report["passed"] = bool(ok)
+    near = np.flatnonzero((g_pt >= -tol) & (g_pt >= worst["g"] - 0.05))
+    pk = [p for p in peaks if p["g"] >= -tol]
+    report["_points"] = (np.r_[[p["xi"] for p in pk], xi[near]], np.r_[[p["eta"] for p in pk], eta[near]],
+                         np.r_[[p["g"] for p in pk], g_pt[near]], np.r_[[p["segment"] for p in pk], segs[near]])
+    strain["local_maxima"] = len(peaks)
+    return report
+
+
+def _strain_field(model, Q, names, x, y, allow, skins):
+    """Max strain g over layers and cases at each point, the per-layer maxima and the worst."""
+    g_pt = np.full(len(x), -np.inf)
+    worst = {"g": -np.inf}
+    per_layer = []
+    for c, name in enumerate(names):
+        for ly in model.layer_strains(Q[:, c], x, y):
+            if ly["surface"] not in skins:
+                continue
+            g = strain_constraints(ly["material"], allow).max(axis=1)
+            k = int(np.argmax(g))
+            per_layer.append({"case": name, "layer": ly["name"], "max_g": float(g[k])})
+            if g[k] > worst["g"]:
+                worst = {"g": float(g[k]), "case": name, "layer": ly["name"], "x": float(x[k]), "y": float(y[k]),
+                         "k": k}
+            g_pt = np.maximum(g_pt, g)
+    return g_pt, per_layer, worst
+
+
+def _local_maxima(model, Q, names, allow, skins, xi, eta, segs, g_pt, grid, n_start: int = 8, levels: int = 5):
+    """Pattern search from the `n_start` worst distinct grid points to the local maxima of
+    the strain field (max over layers and cases), inside each point's segment."""
+    h0 = np.array([2.0 / (grid[0] - 1), 2.0 / (grid[1] - 1)])
+    starts = []
+    for k in np.argsort(-g_pt):
+        if all(abs(xi[k] - xi[j]) > 1.5 * h0[0] or abs(eta[k] - eta[j]) > 1.5 * h0[1] or segs[k] != segs[j]
+               for j in starts):
+            starts.append(k)
+            if len(starts) >= n_start:
+                break
+    off = np.array([(a, b) for a in (-1, -0.5, 0, 0.5, 1) for b in (-1, -0.5, 0, 0.5, 1)])
+    peaks = []
+    for k in starts:
+        s, c = int(segs[k]), np.array([xi[k], eta[k]])
+        best, h = g_pt[k], h0.copy()
+        for _ in range(levels):
+            P = np.clip(c + off * h, -1.0, 1.0)
+            qf = model.spaces[s].points(P[:, 0], P[:, 1])
+            g, _, w = _strain_field(model, Q, names, qf.x, qf.y, allow, skins)
+            j = int(np.argmax(g))
+            if g[j] >= best:
+                best, c = g[j], P[j]
+                top = w | {"x": float(qf.x[j]), "y": float(qf.y[j])}
+            h = h / 2
+        if best > g_pt[k]:
+            top.pop("k", None)
+            peaks.append(top | {"g": float(best), "xi": float(c[0]), "eta": float(c[1]), "segment": s})
+    return peaks
+
+
+def _buckling_check(model, d, pf, Q, names, order: int) -> dict:
+    """Panel factors at the sizing's order and two above it, on the rebuilt wing."""
+    st = d.structure
+    spars = Spars(st.spars.count, st.spars.positions)
+    ribs = Ribs(st.ribs.count, st.ribs.positions) if st.ribs is not None else Ribs(0)
+    geos = panel_geometries(pf, spars, ribs)
+    lam = {}
+    for p in (order, order + 2):
+        pset = cached_panel_set(geos, order=p)
+        D, S, N, _ = panel_states(model, pset, Q)
+        lam[p] = np.array([pset.buckling(D, S, N[c])[:, 0] for c in range(len(names))])   # (ncase, npanel)
+    lo, hi = lam[order], lam[order + 2]
+    relevant = np.isfinite(hi) & np.isfinite(lo) & (np.minimum(lo, hi) < BUCKLING_RELEVANT)
+    change = np.zeros_like(hi)
+    change[relevant] = np.abs(lo[relevant] - hi[relevant]) / np.abs(hi[relevant])
+    c, k = np.unravel_index(int(np.argmin(np.where(np.isfinite(hi), hi, np.inf))), hi.shape)
+    return {"order": order, "check_order": order + 2, "panels": int(hi.shape[1]),
+            "min_factor": float(hi[c, k]), "min_factor_at_order": float(lo[c, k]),
+            "critical": {"case": names[c], "panel": int(k), "surface": geos[k].surface,
+                         "corners": geos[k].corners.tolist()},
+            "max_change": float(change[relevant].max()) if relevant.any() else 0.0,
+            "relevant_panels": int(relevant.sum()),
+            "stacking": "smeared: D = A h^2 / 12 at the panel centroid",
+            "units": {"max_change": "|lambda_p - lambda_p+2| / lambda_p+2, panels with lambda < "
+                                    f"{BUCKLING_RELEVANT:g}"}}
