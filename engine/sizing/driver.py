@@ -7,10 +7,12 @@ constraints and weight breakdown (lb).
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 from scipy.optimize import minimize
 
+from ..design import files as design_files
 from . import constraints as CN
 from .options import Cancelled, SizingOptions, SizingResult
 from .problem import SizingProblem
@@ -19,7 +21,7 @@ from .verify import verify
 SLSQP_RESTART = {4, 6, 8}     # incompatible constraints, singular LSQ matrix, positive directional derivative
 
 
-def _slsqp(prob, x, history, callback, t0, nit0: int = 0):
+def _slsqp(prob, x, history, callback, t0, nit0: int = 0, maxiter: int | None = None):
     """One SLSQP run from x on the problem as it stands (restarted with a fresh Hessian
     after a failed subproblem).  Returns (x, success, message, iterations)."""
     o = prob.opts
@@ -57,7 +59,7 @@ def _slsqp(prob, x, history, callback, t0, nit0: int = 0):
             {"type": "ineq", "fun": lambda z: A @ unpack(z) - lb, "jac": lambda z: A * scale[None, :]}]
     bnds = [(lo / s, hi / s) for (lo, hi), s in zip(prob.bounds(), scale)]
     z, nit, restarts = np.clip(x / scale, [b[0] for b in bnds], [b[1] for b in bnds]), 0, 0
-    budget = max(o.maxiter - nit0, 1)
+    budget = max((o.maxiter if maxiter is None else maxiter) - nit0, 1)
     while True:
         res = minimize(f, z, jac=df, method="SLSQP", bounds=bnds, constraints=cons, callback=record,
                        options={"maxiter": max(budget - nit, 1), "ftol": o.ftol})
@@ -90,6 +92,11 @@ REFINE_POINTS = 48            # strain (and gauge) points added per refinement r
 def optimize(design, options: SizingOptions | None = None, callback=None, x0=None) -> SizingResult:
     """Minimise skin weight with SLSQP, then make the answer signable.
 
+    With angle variables (UDrot, VAT) and `starts`, every start angle runs
+    `start_maxiter` iterations first (in `start_processes` processes); the lightest
+    feasible one goes on to convergence, and every start is reported (`starts`), so the
+    spread of local optima is visible.
+
     After each SLSQP run the sized design file is re-analysed independently on a dense
     grid (`engine.sizing.verify`): where the strain exceeds the allowable between the
     check points, the worst points are added to the strain constraint and SLSQP restarts
@@ -102,10 +109,16 @@ def optimize(design, options: SizingOptions | None = None, callback=None, x0=Non
     t0 = time.perf_counter()
     prob = SizingProblem(design, options)
     o = prob.opts
-    x = prob.initial_x() if x0 is None else np.asarray(x0, float)
-    history, rounds = [], []
+    history, rounds, starts = [], [], []
     cancelled, nit, verification = False, 0, None
+    x = None
     try:
+        if x0 is not None:
+            x = np.asarray(x0, float)
+        elif o.starts and prob.n_ang:
+            starts, x = _starts(prob, design, t0)
+        else:
+            x = prob.initial_x()
         xopt, success, message, n = _slsqp(prob, x, history, callback, t0)
         nit += n
         for rnd in range(o.refine_rounds + 1):
@@ -122,7 +135,7 @@ def optimize(design, options: SizingOptions | None = None, callback=None, x0=Non
             nit += n
     except Cancelled:
         cancelled = True
-        xopt = np.array(history[-1]["x"]) if history else x
+        xopt = np.array(history[-1]["x"]) if history else (x if x is not None else prob.initial_x())
         message, success = "cancelled by the user", False
         nit = len(history)
     if verification is None or cancelled:
@@ -161,7 +174,60 @@ def optimize(design, options: SizingOptions | None = None, callback=None, x0=Non
         message=("infeasible: " + "; ".join(why) + "; " if why else "") + str(message) + extra,
         iterations=nit, history=history, seconds=time.perf_counter() - t0,
         design=prob.sized_design(xopt), verification=verification, refinement=rounds,
-        strain_points=added, panel_order=prob.panel_order if o.buckling else None)
+        strain_points=added, panel_order=prob.panel_order if o.buckling else None, starts=starts)
+
+
+def _start_run(prob, theta0: float, t0: float) -> dict:
+    """One start: from theta0 (deg), `start_maxiter` SLSQP iterations on the check points."""
+    x = prob.initial_x(theta0)
+    hist: list = []
+    xs, ok, msg, n = _slsqp(prob, x, hist, None, t0, maxiter=prob.opts.start_maxiter)
+    r = prob.evaluate(xs, grad=False)
+    A, lb = prob.linear_constraints()
+    gmax = max(float(r["g"].max()) if len(r["g"]) else -np.inf, float(np.max(lb - A @ xs)) if len(lb) else -np.inf)
+    return {"theta0": float(theta0), "weight": prob.weight(xs), "angles": prob.angles_of(xs),
+            "feasible": bool(gmax <= 1e-4), "max_g": gmax, "iterations": n, "converged": ok, "x": xs.tolist()}
+
+
+START_ORDER = 4               # Ritz order of the start stage (the variables do not depend on it)
+START_CHECK_POINTS = (4, 5)
+
+
+def _start_problem(design, options):
+    """The cheap problem of the start stage: the same variables and constraints on a
+    lower Ritz order and a coarser check grid, without panel buckling."""
+    d = design_files.to_dict(design_files.from_dict(design))
+    d["order"] = min(int(d.get("order", 8)), START_ORDER)
+    return SizingProblem(d, replace(options, check_points=START_CHECK_POINTS, buckling=False, strain_points=()))
+
+
+def _start_worker(design, options, theta0: float) -> dict:
+    """A start in its own process."""
+    return _start_run(_start_problem(design, options), theta0, time.perf_counter())
+
+
+def _starts(prob, design, t0):
+    """Every start's short run on the cheap start problem (in parallel processes when
+    `start_processes` > 1); the lightest feasible one (or the least infeasible) goes on
+    to the full problem.  Returns (records, x)."""
+    o = prob.opts
+    if o.start_processes > 1:
+        from concurrent.futures import ProcessPoolExecutor
+        with ProcessPoolExecutor(max_workers=min(o.start_processes, len(o.starts))) as ex:
+            recs = list(ex.map(_start_worker, [design] * len(o.starts), [o] * len(o.starts), o.starts))
+    else:
+        cheap = _start_problem(design, o)
+        recs = [_start_run(cheap, th, t0) for th in o.starts]
+    feasible = [r for r in recs if r["feasible"]]
+    best = min(feasible, key=lambda r: r["weight"]) if feasible else min(recs, key=lambda r: r["max_g"])
+    for r in recs:
+        r["chosen"] = r is best
+        r["order"], r["check_points"] = START_ORDER, list(START_CHECK_POINTS)
+    x = np.array(best["x"])
+    for r in recs:
+        r.pop("x")
+    # the full problem's start: the chosen variables, thickened until its constraints hold
+    return recs, prob.feasible_from(x)
 
 
 def _refine(prob, ver, x) -> dict | None:

@@ -4,6 +4,7 @@ settings (`SizingOptions`), and what a sizing returns (`SizingResult`).  Units: 
 lb, degrees."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -66,6 +67,10 @@ class SizingOptions:
     panel_order: int = 7                        # starting Ritz order of the skin-panel buckling models
     panel_convergence: float | None = 0.01      # raise the panel order by 2 until factors move less
     panel_order_max: int = 15                   # than this from p to p + 2 (None: keep panel_order)
+    starts: tuple | None = (-45.0, -20.0, 0.0, 20.0)   # theta0 starts (deg) of the angle variables; None:
+                                                # the design's own path only (UD has no angles)
+    start_maxiter: int = 6                      # SLSQP iterations of each start before the best goes on
+    start_processes: int = 2                    # parallel processes for the starts (1: in this process)
     refine_rounds: int = 4                      # active-set rounds: verify densely, add violated points, re-solve
     verify_grid: tuple = (31, 41)               # chordwise x spanwise points of the dense verification
     verify_tol: float = 1e-3                    # verified g <= this (0.1 % of an allowable) to be feasible
@@ -115,6 +120,11 @@ class SizingOptions:
             raise ValueError(f"restarts must be a whole number >= 0, got {self.restarts!r}")
         if not set(self.strain_skins) <= {"upper", "lower"} or not self.strain_skins:
             raise ValueError(f"strain_skins must be a non-empty subset of ('upper', 'lower'), got {self.strain_skins!r}")
+        if self.starts is not None:
+            if not len(self.starts) or not all(isinstance(t, (int, float)) and math.isfinite(t) for t in self.starts):
+                raise ValueError(f"starts must be a non-empty list of angles in degrees (or None), got {self.starts!r}")
+        if not (isinstance(self.start_processes, int) and self.start_processes >= 1):
+            raise ValueError(f"start_processes must be a whole number >= 1, got {self.start_processes!r}")
         if not (isinstance(self.refine_rounds, int) and self.refine_rounds >= 0):
             raise ValueError(f"refine_rounds must be a whole number >= 0, got {self.refine_rounds!r}")
         if self.panel_convergence is not None and not self.panel_convergence > 0:
@@ -144,6 +154,7 @@ class SizingResult:
     refinement: list = field(default_factory=list)     # active-set rounds: points added, panel order
     strain_points: tuple = ()                          # the check points added by the refinement
     panel_order: int | None = None                     # the converged panel order (buckling)
+    starts: list = field(default_factory=list)         # every start: theta0, weight, angles, feasible
 
     def to_dict(self) -> dict:
         return {"variables": self.variables, "weight": self.weight, "weight_breakdown": self.weight_breakdown,
@@ -152,4 +163,5 @@ class SizingResult:
                 "history": self.history, "seconds": self.seconds, "design": self.design,
                 "verification": self.verification, "refinement": self.refinement,
                 "strain_points": [list(p) for p in self.strain_points], "panel_order": self.panel_order,
+                "starts": self.starts,
                 "units": {"weight": "lb", "angles": "deg", "thickness": "in"}}

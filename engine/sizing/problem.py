@@ -59,10 +59,12 @@ class SizingProblem(SkinVariables, StiffnessSensitivities, PanelBuckling, Respon
         self._cache = None
         self.history: list = []
 
-    def initial_x(self) -> np.ndarray:
+    def initial_x(self, theta0: float | None = None) -> np.ndarray:
         """The design's own upper-skin layers projected on the parametrisation (a group
         takes the thickness of the layers it stands for; one layer takes the total), then
-        all thicknesses scaled up until every constraint holds (a feasible start)."""
+        all thicknesses scaled up until every constraint holds (a feasible start).
+        `theta0` (deg): start the angle variables there instead of at the design's own
+        path (UDrot: theta = theta0; VAT: theta0 = theta1 = theta0, a straight start)."""
         st = self.design.structure
         nt = self.opts.nt
 
@@ -88,11 +90,20 @@ class SizingProblem(SkinVariables, StiffnessSensitivities, PanelBuckling, Respon
                 phis = [p for p in share if share[p] > 0]
                 c = sum(by_phi.get(p, total / 4) for p in phis) / len(phis)
             x[gi * self.nc:(gi + 1) * self.nc] = np.asarray(c).ravel()
+        th0, th1 = (st.upper.theta0, st.upper.theta1) if theta0 is None else (theta0, theta0)
+        lo, hi = self.opts.theta_bounds
+        th0, th1 = float(np.clip(th0, lo, hi)), float(np.clip(th1, lo, hi))
         if self.opts.family == "UDrot":
-            x[self.n_t:] = st.upper.theta0
+            x[self.n_t:] = th0
         elif self.opts.family == "VAT":
             for k in range(len(self.angle_skins)):
-                x[self.n_t + 2 * k:self.n_t + 2 * k + 2] = (st.upper.theta0, st.upper.theta1)
+                x[self.n_t + 2 * k:self.n_t + 2 * k + 2] = (th0, th1)
+        return self.feasible_from(x)
+
+    def feasible_from(self, x) -> np.ndarray:
+        """x with all thicknesses scaled up until the constraints (gauge rows included)
+        hold with a 2 % margin: strains fall roughly as 1 / t."""
+        x = np.array(x, float)
         A, lb = self.linear_constraints()
         gauge = self.linear_kinds == "gauge"     # scaling the thickness up helps these rows only
         for _ in range(12):

@@ -220,8 +220,8 @@ class Responses:
                 em = strain_to_material(eps, ang[:, None])
                 gs.append(strain_constraints(em, o.allowables))
                 if grad:
-                    de = np.einsum("pij,jxc->pcix", self.E_surf[surf], dQ)   # (npts, ncase, 3, nx)
-                    dem = np.stack([strain_to_material(de[..., j], ang[:, None]) for j in range(de.shape[-1])], -1)
+                    de = np.einsum("pij,jxc->pcxi", self.E_surf[surf], dQ)   # (npts, ncase, nx, 3)
+                    dem = np.moveaxis(strain_to_material(de, ang[:, None, None]), -1, -2)   # (npts, ncase, 3, nx)
                     if self.n_ang:
                         h = 1e-4
                         drot = (strain_to_material(eps, ang[:, None] + h) - strain_to_material(eps, ang[:, None] - h)) / (2 * h)

@@ -28,6 +28,7 @@ import math
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import replace
 from pathlib import Path
 
 from ..design import SpecError
@@ -40,7 +41,7 @@ CONSTRAINT_SWITCHES = ("strain", "flutter", "ply_percent", "buckling", "curvatur
 COLUMNS = ["case", "laminate", "n_layers", "variables", "constraints", "aero_loads", "weight_upper_lb",
            "weight_lower_lb", "weight_total_lb", "max_strain", "max_flutter", "max_buckling", "max_lift",
            "max_curvature", "max_linear", "min_buckling_factor", "alpha_deg", "active",
-           "iterations", "time_s", "converged", "feasible", "message"]
+           "starts", "panel_order", "iterations", "time_s", "converged", "feasible", "message"]
 UNITS = {"weight_upper_lb": "lb", "weight_lower_lb": "lb", "weight_total_lb": "lb", "time_s": "s",
          "alpha_deg": "deg"}
 
@@ -61,10 +62,14 @@ def _options(matrix: dict, case: dict):
         kw["ply_percent"] = tuple(case["ply_percent"])
     if "ply_drop" in cons:
         kw["ply_drop"] = float(matrix.get("ply_drop_rate", 0.02))
-    for key in ("aero_loads", "alpha_cases", "lift_factor"):
+    for key in ("aero_loads", "alpha_cases", "lift_factor", "gauge", "t_min", "strain_skins"):
         v = case.get(key, matrix.get(key))
         if v is not None:
-            kw[key] = tuple(float(a) for a in v) if key == "alpha_cases" else v
+            kw[key] = tuple(float(a) for a in v) if key == "alpha_cases" else (tuple(v) if key == "strain_skins" else v)
+    if "starts" in case or "starts" in matrix:              # null: the design's own path only
+        v = case.get("starts", matrix.get("starts"))
+        kw["starts"] = None if v is None else tuple(float(a) for a in v)
+    kw["start_processes"] = 1                               # the cases already run in parallel
     if "lift" in cons and kw.get("lift_factor") is None:
         raise SpecError(f"cases[{case.get('case')}].lift_factor", None, "the load factor of the lift requirement")
     return SizingOptions(**kw)
@@ -108,32 +113,76 @@ def run_case(matrix: dict, case: dict) -> dict:
             "max_curvature": mx.get("curvature"), "max_linear": mx.get("linear"),
             "min_buckling_factor": r.constraints.get("buckling_min_factor"),
             "alpha_deg": " / ".join(f"{a['alpha_deg']:.3f}" for a in r.constraints.get("aero") or []) or None,
-            "active": "+".join(r.active), "iterations": r.iterations, "time_s": r.seconds,
+            "active": "+".join(r.active), "starts": _starts_text(r.starts), "panel_order": r.panel_order,
+            "iterations": r.iterations, "time_s": r.seconds,
             "converged": r.converged, "feasible": r.feasible, "message": r.message,
             "angles": r.variables["angles"]}
 
 
+def _starts_text(starts: list) -> str | None:
+    """Every start of a sizing after its short start stage: theta0 -> weight (lb) and
+    angles theta0/theta1 (deg); `*` the chosen one, `(g > 0)` not yet feasible."""
+    if not starts:
+        return None
+    parts = []
+    for s in starts:
+        th = s["angles"].get("upper", next(iter(s["angles"].values())))
+        parts.append(f"{s['theta0']:+g}: {s['weight']:.1f} lb ({th[0]:.1f}/{th[1]:.1f})"
+                     + (" *" if s.get("chosen") else "") + ("" if s["feasible"] else " (g > 0)"))
+    return "; ".join(parts)
+
+
+def _problem_key(matrix: dict, case: dict) -> str | None:
+    """Cases that pose the same problem share one sizing: the options with what has no
+    effect normalised away (ply-percentage bounds of a one-layer laminate, whose ply
+    shares are fixed).  None when the case is invalid (it reports its own error)."""
+    try:
+        o = _options(matrix, case)
+    except Exception:  # noqa: BLE001 - run_case reports it
+        return None
+    if o.n_layers == 1:
+        o = replace(o, ply_percent_bounds=None)
+    return repr(o)
+
+
 def run_matrix(matrix: dict, processes: int | None = None, progress=None) -> list[dict]:
+    """Every case's row, in order.  Cases that pose the same problem (`_problem_key`) are
+    sized once; their rows say so.  `progress(done, total, row)` after each row."""
     cases = matrix.get("cases", [])
     if not cases:
         raise SpecError("cases", cases, "a non-empty list of cases")
     n = processes or int(matrix.get("processes", min(2, os.cpu_count() or 1)))
+    keys = [_problem_key(matrix, c) for c in cases]
+    first = {}
+    for i, k in enumerate(keys):
+        if k is not None:
+            first.setdefault(k, i)
+    unique = [i for i in range(len(cases)) if keys[i] is None or first[keys[i]] == i]
     rows = [None] * len(cases)
+    done = 0
+
+    def finish(i, row):
+        nonlocal done
+        rows[i] = row
+        done += 1
+        if progress:
+            progress(done, len(cases), row)
+        for j in range(len(cases)):
+            if j != i and keys[j] is not None and keys[j] == keys[i] and rows[j] is None:
+                rows[j] = dict(row, case=cases[j].get("case"), time_s=0.0,
+                               message=f"same problem as case {row['case']}: {row.get('message', '')}")
+                done += 1
+                if progress:
+                    progress(done, len(cases), rows[j])
+
     if n <= 1:
-        for i, c in enumerate(cases):
-            rows[i] = run_case(matrix, c)
-            if progress:
-                progress(i + 1, len(cases), rows[i])
+        for i in unique:
+            finish(i, run_case(matrix, cases[i]))
         return rows
     with ProcessPoolExecutor(max_workers=n) as ex:
-        futs = {ex.submit(run_case, matrix, c): i for i, c in enumerate(cases)}
-        done = 0
+        futs = {ex.submit(run_case, matrix, cases[i]): i for i in unique}
         for f in as_completed(futs):
-            i = futs[f]
-            rows[i] = f.result()
-            done += 1
-            if progress:
-                progress(done, len(cases), rows[i])
+            finish(futs[f], f.result())
     return rows
 
 
