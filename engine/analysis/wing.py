@@ -15,7 +15,7 @@ from ..aeroelastic.loads import aero_solve, aero_summary
 from ..aeroelastic.loop import StaticAeroelastic
 from ..aeroelastic.static import static_results
 from ..design.flight import flight_condition
-from ..design.wing import WingDesign, limits_of
+from ..design.wing import WingDesign, limits_of, panels_of
 from ..geometry.substructure import Ribs, Spars
 from ..structures.allowables import Allowables, strain_constraints
 from ..structures.from_design import build_model, load_vector, planform_of
@@ -85,8 +85,9 @@ def margins(model: WingModel, pf, design: WingDesign, Q: np.ndarray, names: list
     if st.kind != "solid" and st.spars is not None and st.spars.count >= 2 and model.layers:
         spars = Spars(st.spars.count, st.spars.positions)
         ribs = Ribs(st.ribs.count, st.ribs.positions) if st.ribs is not None else Ribs(0)
-        pset = cached_panel_set(panel_geometries(pf, spars, ribs), order=7)
-        D, S, N, _ = panel_states(model, pset, Q)
+        popt = panels_of(design)
+        pset = cached_panel_set(panel_geometries(pf, spars, ribs), order=popt["order"])
+        D, S, N, _ = panel_states(model, pset, Q, popt["stacking"])
     cases = []
     for c, name in enumerate(names):
         q = Q[:, c]
@@ -113,7 +114,11 @@ def margins(model: WingModel, pf, design: WingDesign, Q: np.ndarray, names: list
         cases.append(case)
     return {"allowables": {k: getattr(allow, k) for k in ("e1t", "e1c", "e2t", "e2c", "g12", "knockdown")},
             "cases": cases, "units": {"margin": "- (allowable / actual - 1)", "N": "lbf/in"},
-            "notes": "panels: smeared stacking D = A h^2 / 12, edges simply supported, loads averaged over the panel, Ritz order 7"}
+            "panels": panels_of(design),
+            "notes": (f"panels: {panels_of(design)['stacking']} stacking"
+                      + (" (D = A h^2 / 12)" if panels_of(design)["stacking"] == "smeared" else
+                         " (the skin's layers as a repeated symmetric stack)")
+                      + f", edges simply supported, loads averaged over the panel, Ritz order {panels_of(design)['order']}")}
 
 
 def analyze(design: WingDesign) -> dict:

@@ -9,6 +9,7 @@ See README.md ("The wing design file") for the full key list and an example.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Mapping, Optional
 
@@ -114,6 +115,7 @@ class WingDesign:
     notes: str = ""
     allowables: Optional[dict] = None
     limits: Optional[dict] = None
+    panels: Optional[dict] = None
     kind: str = "wing"
 
 
@@ -288,7 +290,7 @@ def _planform(v) -> dict:
 
 
 _WING_KEYS = ("name", "planform", "structure", "kind", "load_cases", "analyses", "order", "quad_order",
-              "n_modes", "probes", "support", "flight", "notes", "allowables", "limits")
+              "n_modes", "probes", "support", "flight", "notes", "allowables", "limits", "panels")
 
 
 def wing_from_dict(d: Mapping) -> WingDesign:
@@ -323,7 +325,33 @@ def wing_from_dict(d: Mapping) -> WingDesign:
                       support=support, flight=dict(flight) if flight is not None else None,
                       notes=_string(d["notes"], "notes") if d.get("notes") else "",
                       allowables=_allowables(d["allowables"]) if d.get("allowables") is not None else None,
-                      limits=_limits(d["limits"]) if d.get("limits") is not None else None)
+                      limits=_limits(d["limits"]) if d.get("limits") is not None else None,
+                      panels=_panels(d["panels"]) if d.get("panels") is not None else None)
+
+
+PANEL_DEFAULTS = {"stacking": "smeared", "order": 7}
+
+
+def panels_of(design: WingDesign) -> dict:
+    """The skin-panel buckling options in force: the design's `panels` over the defaults."""
+    return {**PANEL_DEFAULTS, **(design.panels or {})}
+
+
+def _panels(v) -> dict:
+    """Skin-panel buckling of the margins: `stacking` ("smeared", or "repeat-N": the skin's
+    layers as the symmetric stack repeated N times, engine.structures.stacking) and the
+    panels' Ritz `order` (4..20)."""
+    d = _obj(v, "panels", optional=tuple(PANEL_DEFAULTS))
+    out = {}
+    if "stacking" in d:
+        st = d["stacking"]
+        if not (isinstance(st, str) and (st == "smeared" or re.fullmatch(r"repeat-[1-9][0-9]?", st))):
+            raise SpecError("panels.stacking", st, "'smeared' or 'repeat-N' with N = 1..99 (the skin's layers "
+                                                   "as a symmetric stack repeated N times)")
+        out["stacking"] = st
+    if "order" in d:
+        out["order"] = _integer(d["order"], "panels.order", 4, 20)
+    return out
 
 
 #: the linear-range limits of the results' warnings (`limits` in the design file)
@@ -403,4 +431,5 @@ def wing_to_dict(w: WingDesign) -> dict:
         "n_modes": w.n_modes, "probes": [[_f(a), _f(b)] for a, b in w.probes],
         "support": w.support, "flight": w.flight, "notes": w.notes, "allowables": w.allowables,
         **({"limits": w.limits} if w.limits is not None else {}),     # absent: the hash of older files holds
+        **({"panels": w.panels} if w.panels is not None else {}),
     }

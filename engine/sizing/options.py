@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..structures.allowables import Allowables
+from ..structures.stacking import repeats
 
 FAMILIES = ("UD", "UDrot", "VAT")
 
@@ -64,6 +65,8 @@ class SizingOptions:
     check_points: tuple = (9, 12)               # chordwise x spanwise strain points over the whole planform
     strain_points: tuple = ()                   # extra strain check points ((xi, eta), ...)
     strain_skins: tuple = ("upper", "lower")    # skins whose strain is constrained and verified
+    stacking: str = "smeared"                   # panel bending stiffness: "smeared" or "repeat-N"
+                                                # (engine.structures.stacking)
     panel_order: int = 7                        # starting Ritz order of the skin-panel buckling models
     panel_convergence: float | None = 0.01      # raise the panel order by 2 until factors move less
     panel_order_max: int = 15                   # than this from p to p + 2 (None: keep panel_order)
@@ -129,6 +132,7 @@ class SizingOptions:
             raise ValueError(f"refine_rounds must be a whole number >= 0, got {self.refine_rounds!r}")
         if self.panel_convergence is not None and not self.panel_convergence > 0:
             raise ValueError(f"panel_convergence must be > 0 (or None), got {self.panel_convergence}")
+        repeats(self.stacking)                      # ValueError naming the allowed forms
         if not self.verify_tol > 0:
             raise ValueError(f"verify_tol must be > 0, got {self.verify_tol}")
         if self.ply_drop is not None and not self.ply_drop > 0:

@@ -2,8 +2,9 @@
 states (D, S, N) from the wing's strains at averaging points, the lowest buckling
 factor of every panel for every load case and its exact design derivatives.
 
-Chain rule through the panel state: lambda(D, S, N) with D = A h^2 / 12 (smeared
-stacking) and S = 5/6 sum Qbar_s t at the centroid and N = sum_p w_p A_p eps_p averaged
+Chain rule through the panel state: lambda(D, S, N) with D = sum_l Qbar_l W_l(t) of the
+stacking option (`engine.structures.stacking`: smeared A h^2 / 12 or a repeated
+symmetric sub-laminate) and S = 5/6 sum Qbar_s t at the centroid and N = sum_p w_p A_p eps_p averaged
 over the panel; dA = sum_l (Qbar_l dt_l + dQbar_l/dtheta t_l dtheta_l), deps = E dq,
 and d lambda / d(D, S, N) from the buckling mode (`PanelSet.buckling_sensitivity`).
 Units: lbf/in, lbf*in, in.
@@ -17,6 +18,7 @@ from ..structures.laminate import SHEAR_CORRECTION
 from ..structures.materials import qbar, qbar_shear
 from ..structures.panels import cached_panel_set, panel_geometries
 from ..structures.ritz.assembly import STRAIN_TERMS
+from ..structures.stacking import bending_weights
 from . import constraints as CN
 from .stiffness import _dqbar, _dqbar_shear
 
@@ -64,7 +66,8 @@ class PanelBuckling:
         """Lowest buckling factor of every panel for every load case, (ncase, npanels);
         with dQ (nfree, nx, ncase) also its exact derivatives (ncase, npanels, nx).
 
-        Chain rule through the panel state: lambda(D, S, N) with D = A h^2 / 12 and
+        Chain rule through the panel state: lambda(D, S, N) with D = sum_l Qbar_l W_l(t)
+        (W the stacking's bending weights: A h^2 / 12 smeared) and
         S = 5/6 sum Qbar_s t at the centroid and N = sum_p w_p A_p eps_p averaged over the
         panel; dA = sum_l (Qbar_l dt_l + dQbar_l/dtheta t_l dtheta_l), deps = E dq, and
         d lambda / d(D, S, N) from the buckling mode (`PanelSet.buckling_sensitivity`)."""
@@ -84,11 +87,10 @@ class PanelBuckling:
             npt = len(self.p_y[k])
             A = np.zeros((npt, 3, 3))
             Sh = np.zeros((npt, 2, 2))
-            h = np.zeros(npt)
+            Qc, dQc, tcen, dtcen = [], [], [], []       # the layers at the centroid, in stacking order
             if grad:
                 dA = np.zeros((npt, 3, 3, nx))
                 dSh = np.zeros((npt, 2, 2, nx))
-                dh = np.zeros((npt, nx))
                 dang = self._angle_sensitivity(pg.surface, self.p_y[k])      # per angle variable
             for il, (surf, phi) in enumerate(self.layers):
                 if surf != pg.surface or not np.any(self.mix[il]):
@@ -98,30 +100,39 @@ class PanelBuckling:
                 Qb, Qs = qbar(self.mat, ang), qbar_shear(self.mat, ang)
                 A += Qb * t[:, None, None]
                 Sh += Qs * t[:, None, None]
-                h += t
+                Qc.append(Qb[-1])
+                tcen.append(t[-1])
                 if grad:
                     dt = np.zeros((npt, nx))
                     for g in np.flatnonzero(self.mix[il]):
                         dt[:, g * self.nc:(g + 1) * self.nc] = self.mix[il, g] * self.p_rows[k]
                     dA += Qb[..., None] * dt[:, None, None, :]
                     dSh += Qs[..., None] * dt[:, None, None, :]
-                    dh += dt
+                    dtcen.append(dt[-1])
+                    dq = np.zeros((3, 3, nx))              # dQbar/dx at the centroid (angles only)
                     if self.n_ang:
-                        dQb = _dqbar(self.mat, ang) * t[:, None, None]
+                        dQu = _dqbar(self.mat, ang)
+                        dQb = dQu * t[:, None, None]
                         dQs = _dqbar_shear(self.mat, ang) * t[:, None, None]
                         for a, da in enumerate(dang):
                             dA[..., self.n_t + a] += dQb * da[:, None, None]
                             dSh[..., self.n_t + a] += dQs * da[:, None, None]
+                            dq[..., self.n_t + a] = dQu[-1] * da[-1]
+                    dQc.append(dq)
             eps = np.einsum("pij,jc->pci", self.p_ops[k], Qr)                # (pts, ncase, 3)
             w = self.pset.avg_w[k]
             N[:, k] = np.einsum("p,pij,pcj->ci", w, A[:-1], eps[:-1])
-            D[k] = A[-1] * h[-1] ** 2 / 12          # smeared stacking at the centroid
+            # bending stiffness at the centroid: D = sum_l Qbar_l W_l(t) (`engine.structures.stacking`)
+            Wl, dWl = bending_weights(np.array(tcen), self.opts.stacking)
+            Qc = np.array(Qc)
+            D[k] = np.einsum("lij,l->ij", Qc, Wl)
             S[k] = SHEAR_CORRECTION * Sh[-1]
             if grad:
                 deps = np.einsum("pij,jxc->pcix", self.p_ops[k][:-1], dQ)     # (pts, ncase, 3, nx)
                 dN[:, k] = (np.einsum("p,pijx,pcj->cix", w, dA[:-1], eps[:-1])
                             + np.einsum("p,pij,pcjx->cix", w, A[:-1], deps))
-                dD[k] = dA[-1] * h[-1] ** 2 / 12 + A[-1][..., None] * (h[-1] * dh[-1] / 6)
+                dW = np.einsum("lm,mx->lx", dWl, np.array(dtcen))             # dW_l/dx
+                dD[k] = np.einsum("lij,lx->ijx", Qc, dW) + np.einsum("lijx,l->ijx", np.array(dQc), Wl)
                 dS[k] = SHEAR_CORRECTION * dSh[-1]
         if not grad:
             return np.array([self.pset.buckling(D, S, N[c])[:, 0] for c in range(nc_)])

@@ -16,7 +16,7 @@ at fixed alpha, through `engine.aeroelastic.operators` on the rebuilt wing).  Th
   active-set refinement;
 * the gauge rule and the peak thickness on the same grid;
 * panel buckling at the sizing's panel order p and at p + 2
-  (`engine.structures.panels`, smeared D = A h^2 / 12): the factors and their change
+  (`engine.structures.panels`, D of the options' stacking): the factors and their change
   from p to p + 2 (convergence), on the panels that matter (lambda < `BUCKLING_RELEVANT`).
 
 Units: in, lbf, in/in; g and changes are fractions.
@@ -127,7 +127,7 @@ def verify(sized: dict, opts, flight_weight: float | None, *, skins=("upper", "l
     gauge["negative_layer"] = bool(gauge["min_layer"] < -tol * t_min)
     report = {"strain": strain, "gauge": gauge, "tol": tol}
     if opts.buckling and panel_order is not None:
-        report["buckling"] = _buckling_check(model, d, pf, Q, names, panel_order)
+        report["buckling"] = _buckling_check(model, d, pf, Q, names, panel_order, opts.stacking)
     ok = strain["max_g"] <= tol and gauge["min_g"] <= tol and gauge["max_g"] <= tol and not gauge["negative_layer"]
     if "buckling" in report:
         ok = ok and report["buckling"]["min_factor"] >= 1.0 - tol
@@ -190,7 +190,7 @@ def _local_maxima(model, Q, names, allow, skins, xi, eta, segs, g_pt, grid, n_st
     return peaks
 
 
-def _buckling_check(model, d, pf, Q, names, order: int) -> dict:
+def _buckling_check(model, d, pf, Q, names, order: int, stacking: str = "smeared") -> dict:
     """Panel factors at the sizing's order and two above it, on the rebuilt wing."""
     st = d.structure
     spars = Spars(st.spars.count, st.spars.positions)
@@ -199,7 +199,7 @@ def _buckling_check(model, d, pf, Q, names, order: int) -> dict:
     lam = {}
     for p in (order, order + 2):
         pset = cached_panel_set(geos, order=p)
-        D, S, N, _ = panel_states(model, pset, Q)
+        D, S, N, _ = panel_states(model, pset, Q, stacking)
         lam[p] = np.array([pset.buckling(D, S, N[c])[:, 0] for c in range(len(names))])   # (ncase, npanel)
     lo, hi = lam[order], lam[order + 2]
     relevant = np.isfinite(hi) & np.isfinite(lo) & (np.minimum(lo, hi) < BUCKLING_RELEVANT)
@@ -212,6 +212,8 @@ def _buckling_check(model, d, pf, Q, names, order: int) -> dict:
                          "corners": geos[k].corners.tolist()},
             "max_change": float(change[relevant].max()) if relevant.any() else 0.0,
             "relevant_panels": int(relevant.sum()),
-            "stacking": "smeared: D = A h^2 / 12 at the panel centroid",
+            "stacking": stacking + (": D = A h^2 / 12 at the panel centroid" if stacking == "smeared" else
+                                    ": D of the symmetric stack of the skin's layers repeated "
+                                    f"{stacking.split('-')[1]} times (engine.structures.stacking)"),
             "units": {"max_change": "|lambda_p - lambda_p+2| / lambda_p+2, panels with lambda < "
                                     f"{BUCKLING_RELEVANT:g}"}}

@@ -5,10 +5,11 @@ Each skin (upper, lower) is cut into quadrilaterals by the spar and rib lines
 (`engine.geometry.substructure.skin_panels`).  For every panel:
 
 * laminate: the skin's layers at the panel centroid (thickness t_k and fibre angle of
-  each layer), A = sum Qbar_k t_k, transverse shear S = 5/6 sum Qbar_s,k t_k and a
-  *smeared* stacking, D = A h^2 / 12 with h = sum t_k (the layers' material spread
-  through the thickness; the equivalent plate does not know a stacking sequence),
-  B = 0;
+  each layer), A = sum Qbar_k t_k, transverse shear S = 5/6 sum Qbar_s,k t_k and
+  D = sum Qbar_k W_k(t) with the bending weights of a stacking (`engine.structures.
+  stacking`): *smeared* by default, D = A h^2 / 12 with h = sum t_k (the layers' material
+  spread through the thickness; the equivalent plate does not know a stacking
+  sequence), or a repeated symmetric sub-laminate; B = 0;
 * load: the skin's membrane resultants N = sum_k Qbar_k t_k (eps0 + z_s kappa) of the
   wing solution, averaged over the panel (area-weighted Gauss points), in wing axes
   (x aft, y outboard) — the panel is analysed in the same axes;
@@ -36,6 +37,7 @@ from .materials import qbar, qbar_shear
 from .ritz.assembly import DX, DY, VAL, RitzSpace
 from .ritz.boundary import EDGE_FIELDS, RowBuilder, edge_rows
 from .ritz.quadrature import gauss_2d
+from .stacking import bending_weights
 from .wing import legendre_field
 
 # bending-part unit "constitutive" components: (row, col) entries of the 8x8 matrix
@@ -310,8 +312,30 @@ def skin_resultants(model, q: np.ndarray, surface: str, x, y) -> np.ndarray:
     return out[0] if q.ndim == 1 else np.stack(out)
 
 
-def panel_states(model, pset: PanelSet, Q: np.ndarray):
+def skin_bending_at(model, surface: str, x, y, stacking: str = "smeared") -> np.ndarray:
+    """D (n, 3, 3) of one skin at points: sum_k Qbar_k W_k(t) over its layers in their
+    design order, with the bending weights of `stacking` (`engine.structures.stacking`)."""
+    seg, xi, eta = model.locate(x, y)
+    n = len(seg)
+    Qs, ts = [], []
+    for ly in model.layers:
+        if ly.surface != surface:
+            continue
+        t = np.zeros(n)
+        for s in np.unique(seg):
+            m = seg == s
+            t[m] = legendre_field(ly.thickness[s], xi[m], eta[m])
+        Qs.append(qbar(ly.material, ly.angle(np.asarray(x, float), np.asarray(y, float))))
+        ts.append(t)
+    if not ts:
+        return np.zeros((n, 3, 3))
+    W, _ = bending_weights(np.array(ts).T, stacking)                     # (n, nlayer)
+    return np.einsum("lnij,nl->nij", np.array(Qs), W)
+
+
+def panel_states(model, pset: PanelSet, Q: np.ndarray, stacking: str = "smeared"):
     """Per panel: D, S at the centroid, and the average N for each load case (columns of Q).
+    D of the skin's layers with the bending weights of `stacking` (smeared: A h^2 / 12).
 
     Returns D (np, 3, 3), S (np, 2, 2), N (ncase, np, 3), h (np,).
     """
@@ -324,8 +348,8 @@ def panel_states(model, pset: PanelSet, Q: np.ndarray):
         idx = np.array([k for k, p in enumerate(pset.panels) if p.surface == surface], int)
         if not len(idx):
             continue
-        A, Sk, hk = skin_laminate_at(model, surface, cx[idx], cy[idx])
-        D[idx] = A * (hk ** 2 / 12)[:, None, None]
+        _, Sk, hk = skin_laminate_at(model, surface, cx[idx], cy[idx])
+        D[idx] = skin_bending_at(model, surface, cx[idx], cy[idx], stacking)
         S[idx] = Sk
         h[idx] = hk
     Q = Q.reshape(Q.shape[0], -1)
