@@ -22,6 +22,11 @@ from ..structures.stacking import bending_weights
 from . import constraints as CN
 from .stiffness import _dqbar, _dqbar_shear
 
+#: panels whose factor at the starting order is at or above this are not solved again at
+#: the raised order (issue 12's worst case: order 7 is 53 % unconservative, so such a
+#: panel's converged factor stays above 3.5 / 1.53 = 2.3)
+PANEL_SCREEN = 3.5
+
 
 class PanelBuckling:
     """Mixin of `SizingProblem`: panel buckling factors and their derivatives.
@@ -35,7 +40,7 @@ class PanelBuckling:
         spars = Spars(st.spars.count, st.spars.positions)
         ribs = Ribs(st.ribs.count, st.ribs.positions) if st.ribs else Ribs(0)
         self.panel_order = self.opts.panel_order
-        self.pset = cached_panel_set(panel_geometries(self.pf, spars, ribs), order=self.panel_order)
+        self.pset = self.pset_base = cached_panel_set(panel_geometries(self.pf, spars, ribs), order=self.panel_order)
         T = self.cons.T
         ops, rows, ys = [], [], []
         for k, pg in enumerate(self.pset.panels):
@@ -135,13 +140,36 @@ class PanelBuckling:
                 dD[k] = np.einsum("lij,lx->ijx", Qc, dW) + np.einsum("lijx,l->ijx", np.array(dQc), Wl)
                 dS[k] = SHEAR_CORRECTION * dSh[-1]
         if not grad:
-            return np.array([self.pset.buckling(D, S, N[c])[:, 0] for c in range(nc_)])
+            return np.array([self._screened(D, S, N[c], False) for c in range(nc_)])
         comp = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)]
         dcoef = np.stack([dD[:, i, j] for i, j in comp] + [dS[:, i, j] for i, j in ((0, 0), (0, 1), (1, 1))],
                          axis=1)                                             # (np, 9, nx)
         lams, dlams = [], []
         for c in range(nc_):
-            lam, dk, dn = self.pset.buckling_sensitivity(D, S, N[c])
+            lam, dk, dn = self._screened(D, S, N[c], True)
             lams.append(lam)
             dlams.append(np.einsum("pk,pkx->px", dk, dcoef) + np.einsum("pk,pkx->px", dn, dN[c]))
         return np.array(lams), np.array(dlams)
+
+    def _screened(self, D, S, N, grad: bool):
+        """The lowest factor of every panel (and with `grad` its derivatives with respect
+        to the nine stiffness components and the three resultants) at the current panel
+        order.  Above the starting order, only the panels whose starting-order factor is
+        below `PANEL_SCREEN` are solved again: Ritz factors fall as the order rises (nested
+        bases) by at most about a third here, so a panel above the screen stays far from
+        critical; the others keep their starting-order values."""
+        base = self.pset_base
+        if self.pset is base:
+            return base.buckling_sensitivity(D, S, N) if grad else base.buckling(D, S, N)[:, 0]
+        if grad:
+            lam, dk, dn = base.buckling_sensitivity(D, S, N)
+        else:
+            lam = base.buckling(D, S, N)[:, 0]
+        act = np.flatnonzero(lam < PANEL_SCREEN)
+        if len(act):
+            sub = self.pset.subset(act)
+            if grad:
+                lam[act], dk[act], dn[act] = sub.buckling_sensitivity(D[act], S[act], N[act])
+            else:
+                lam[act] = sub.buckling(D[act], S[act], N[act])[:, 0]
+        return (lam, dk, dn) if grad else lam

@@ -127,7 +127,8 @@ def verify(sized: dict, opts, flight_weight: float | None, *, skins=("upper", "l
     gauge["negative_layer"] = bool(gauge["min_layer"] < -tol * t_min)
     report = {"strain": strain, "gauge": gauge, "tol": tol}
     if opts.buckling and panel_order is not None:
-        report["buckling"] = _buckling_check(model, d, pf, Q, names, panel_order, opts.stacking)
+        report["buckling"] = _buckling_check(model, d, pf, Q, names, panel_order, opts.stacking,
+                                             screen_order=opts.panel_order)
     ok = strain["max_g"] <= tol and gauge["min_g"] <= tol and gauge["max_g"] <= tol and not gauge["negative_layer"]
     if "buckling" in report:
         ok = ok and report["buckling"]["min_factor"] >= 1.0 - tol
@@ -190,17 +191,25 @@ def _local_maxima(model, Q, names, allow, skins, xi, eta, segs, g_pt, grid, n_st
     return peaks
 
 
-def _buckling_check(model, d, pf, Q, names, order: int, stacking: str = "smeared") -> dict:
-    """Panel factors at the sizing's order and two above it, on the rebuilt wing."""
+def _buckling_check(model, d, pf, Q, names, order: int, stacking: str = "smeared",
+                    screen_order: int = 7, screen: float = 3.5) -> dict:
+    """Panel factors at the sizing's order and two above it, on the rebuilt wing; panels
+    whose factor at `screen_order` is at or above `screen` keep that (upper-bound) value."""
     st = d.structure
     spars = Spars(st.spars.count, st.spars.positions)
     ribs = Ribs(st.ribs.count, st.ribs.positions) if st.ribs is not None else Ribs(0)
     geos = panel_geometries(pf, spars, ribs)
+    base = cached_panel_set(geos, order=min(order, screen_order))
+    D, S, N, _ = panel_states(model, base, Q, stacking)
+    lam0 = np.array([base.buckling(D, S, N[c])[:, 0] for c in range(len(names))])   # (ncase, npanel)
     lam = {}
     for p in (order, order + 2):
         pset = cached_panel_set(geos, order=p)
-        D, S, N, _ = panel_states(model, pset, Q, stacking)
-        lam[p] = np.array([pset.buckling(D, S, N[c])[:, 0] for c in range(len(names))])   # (ncase, npanel)
+        lam[p] = lam0.copy()
+        for c in range(len(names)):            # panels far from critical at the screening order stay
+            act = np.flatnonzero(lam0[c] < screen)
+            if len(act):
+                lam[p][c, act] = pset.subset(act).buckling(D[act], S[act], N[c][act])[:, 0]
     lo, hi = lam[order], lam[order + 2]
     relevant = np.isfinite(hi) & np.isfinite(lo) & (np.minimum(lo, hi) < BUCKLING_RELEVANT)
     change = np.zeros_like(hi)

@@ -80,6 +80,24 @@ class PanelSet:
     def __len__(self):
         return len(self.panels)
 
+    def subset(self, idx) -> "PanelSet":
+        """The panels `idx` of this set (their unit matrices sliced, not recomputed);
+        cached per index set."""
+        idx = np.asarray(idx, int)
+        key = tuple(idx.tolist())
+        cache = self.__dict__.setdefault("_subsets", {})
+        if key not in cache:
+            if len(cache) > 64:
+                cache.clear()
+            sub = object.__new__(PanelSet)
+            sub.__dict__.update({k: v for k, v in self.__dict__.items() if k != "_subsets"})
+            sub.panels = [self.panels[i] for i in idx]
+            sub.units = self.units.subset(idx)
+            sub.avg_xy = [self.avg_xy[i] for i in idx]
+            sub.avg_w = [self.avg_w[i] for i in idx]
+            cache[key] = sub
+        return cache[key]
+
     def buckling(self, D: np.ndarray, S: np.ndarray, N: np.ndarray, n: int = 1) -> np.ndarray:
         """Lowest positive buckling factors (npanels, n); inf where the panel cannot buckle.
 
@@ -212,6 +230,15 @@ class PanelUnits:
             self.terms.append(t)
         self.Gw = np.stack([self._gram(*key("wx", "wx")), self._gram(*key("wy", "wy")),
                             self._gram(*key("wx", "wy")) + self._gram(*key("wy", "wx"))], axis=1)
+
+    def subset(self, idx) -> "PanelUnits":
+        """The units of the panels `idx` only (the same basis and null space)."""
+        sub = object.__new__(PanelUnits)
+        sub.__dict__.update(self.__dict__)
+        sub.grams = {k: g[idx] for k, g in self.grams.items()}
+        sub.Gw = self.Gw[idx]
+        sub.npanels = len(idx)
+        return sub
 
     def _gram(self, k, transposed):
         g = self.grams[k]

@@ -90,3 +90,38 @@ def test_design_file_panels_option_and_results_say_which():
                                                                        rel=0.05)
     with pytest.raises(D.SpecError, match="panels.stacking"):
         D.from_dict(dict(d, panels={"stacking": "layered"}))
+
+
+def test_screened_buckling_at_a_raised_order_keeps_exact_derivatives():
+    """Above the starting panel order only the panels near critical are solved again
+    (engine.sizing.panels.PANEL_SCREEN); their factors equal a full solve at that order,
+    the others keep the starting-order value, and the derivatives stay exact."""
+    from engine.sizing.panels import PANEL_SCREEN
+    d = load_design("business-jet")
+    d["order"] = 5
+    p = SizingProblem(d, SizingOptions(family="VAT", n_layers=4, nt=(2, 2), buckling=True, strain=False,
+                                       curvature=False, load_factors=(2.5,), use_design_loads=False,
+                                       panel_order=5, starts=None))
+    x = p.initial_x()
+    lam5 = p.evaluate(x, grad=False)["buckling_min_factor"]
+    p.set_panel_order(9)
+    r = p.evaluate(x)
+    assert r["buckling_min_factor"] <= lam5                    # nested bases: the factor falls
+    Qr = p.cons.reduce_vector(r["q"])
+    full = p.pset                                              # every panel at order 9, unscreened
+    lam_s = p.panel_buckling(x, Qr)[0]
+    p.pset_base = p.pset = full                                # (no screening: a full solve)
+    lam_f = p.panel_buckling(x, Qr)[0]
+    near = lam_f < 2.0
+    np.testing.assert_allclose(lam_s[near], lam_f[near], rtol=1e-12)
+    assert np.all(lam_s >= lam_f - 1e-9) and np.all(lam_s[lam_s >= PANEL_SCREEN] >= PANEL_SCREEN)
+    p.set_panel_order(9)
+    p.pset_base = SizingProblem(d, p.opts).pset_base          # screening on again
+    r = p.evaluate(x)
+    k = int(np.argmax(r["g"]))
+    for j in (0, 3, p.n_t, p.nx - 1):
+        h = 2e-5 if j < p.n_t else 1e-3
+        e = np.zeros(p.nx)
+        e[j] = h
+        num = (p.evaluate(x + e, grad=False)["g"][k] - p.evaluate(x - e, grad=False)["g"][k]) / (2 * h)
+        assert r["dg"][k, j] == pytest.approx(num, rel=1e-4 if j < p.n_t else 1e-3, abs=1e-7), j
