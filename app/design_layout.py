@@ -17,7 +17,9 @@ Stable element ids (tests and docs rely on them): ``design-semispan``,
 ``design-aeroelastic``, ``design-lift-fig``, ``design-margin-fig``, ``design-margin-case``,
 ``design-margin-layer``, ``design-buckling-fig``, ``design-buckling-skin``,
 ``design-weight-total``, ``design-weight-skins``, ``design-sized-skins``,
-``design-sized-title``, ``design-sized-summary``, ``design-sized-replace``; every input is
+``design-sized-title``, ``design-sized-summary``, ``design-sized-replace``,
+``design-warnings`` (the engine's warnings, inside ``design-warnings-wrap``; absent when
+there are none), ``design-divergence`` (in the lift caption); every input is
 ``design-<key>`` (its slider) and ``design-<key>-input`` (the typed entry) for the keys
 of :data:`app.designs.fields.FIELDS`.
 """
@@ -350,6 +352,7 @@ def results(message: str | None = None) -> html.Div:
             stat("Degrees of freedom", "…", "", "design-dof"),
             stat("Solve time", "…", "", "design-time"),
         ]),
+        html.Div(id="design-warnings-wrap"),   # the engine's warnings (design_views.warnings_box)
         _graph_card("design-planform-fig", class_name="planform-card"),
         html.Div(className="two-col", children=[
             _graph_card("design-mode-fig", html.Div(className="mode-picker-row", children=[

@@ -1,7 +1,9 @@
 """What the Design page's callbacks show from an engine result: the status stats
 (degrees of freedom, solve time in s, weight in lb, first frequency in Hz), the natural
 frequencies table (Hz, the engine's mode labels), the lift caption (CL, angles of attack
-and tip twist in deg, tip deflection in in) and the margin case options; the error
+and tip twist in deg, tip deflection in in, the divergence dynamic pressure in psi and
+speed in ft/s), the engine's warnings box (results outside the linear range, one line
+each) and the margin case options; the error
 box the page shows for a bad input or design; and the formatting they share
 (:func:`fmt`: a number to significant digits, "–" if missing; :func:`sentence`).
 """
@@ -94,7 +96,43 @@ def lift_caption(result: dict) -> list:
             html.Span("⚠ warning", className="badge-label"),
             html.Span("the aeroelastic loop did not converge")]))
     return [html.Div(className="summary lift-summary", children=items),
+            *divergence_line(result),
             *([html.Div(id="design-lift-warning", children=badges)] if badges else [])]
+
+
+def divergence_text(result: dict) -> str | None:
+    """"Divergence: q_D = … psi (… × flight q), V_D = … ft/s" of the aeroelastic result's
+    divergence block (the engine's numbers); a line saying there is none when the engine
+    found no divergence root; None without an aeroelastic result."""
+    ae = result.get("aeroelastic")
+    if not ae:
+        return None
+    div = ae.get("divergence") or {}
+    if div.get("q_psi") is None:
+        return "Divergence: no static divergence root found at this Mach number"
+    eas = div.get("eas_ft_s")
+    return (f"Divergence: q_D = {fmt(div['q_psi'])} psi ({fmt(div.get('ratio'))} × flight q), "
+            f"V_D = {fmt(div.get('speed_ft_s'))} ft/s"
+            + (f" ({fmt(eas)} ft/s EAS)" if eas is not None else ""))
+
+
+def divergence_line(result: dict) -> list:
+    text = divergence_text(result)
+    return [html.P(text, id="design-divergence", className="hint divergence-line")] if text else []
+
+
+def warnings_box(result: dict) -> html.Div | None:
+    """Every line of the engine's ``warnings`` (results outside the linear range,
+    divergence, the lattice's range) in a caution box; None when there are none."""
+    lines = [str(w) for w in result.get("warnings") or [] if w]
+    if not lines:
+        return None
+    n = len(lines)
+    return html.Div(id="design-warnings", className="warning-badge warning-box", role="status", children=[
+        html.Span("⚠ caution", className="badge-label"),
+        html.Div([html.Strong(f"{n} engine warning{'s' if n != 1 else ''}: check "
+                              f"{'these results' if n != 1 else 'this result'}"),
+                  html.Ul([html.Li(w) for w in lines])])])
 
 
 def margin_case_options(result: dict) -> list[dict]:

@@ -3,7 +3,11 @@ lb, the largest constraint value g of each type, time in s), the weight-vs-itera
 figure and its placeholder, the history as CSV, the result panel (the verdict, skin
 weights in lb, active constraints, fibre angles in deg, run time in s, the minimum
 panel-buckling factor) with the aerodynamic cases (trim angle in deg, half-wing lift in
-lbf, the lift requirement), the JSON-safe form of the engine's result, the "Apply to
+lbf, the lift requirement), the engine's dense verification of the sized design
+(:func:`verification_panel`: strain maximum in % of the allowable with its worst point
+in in, the gauge in in, the panel orders and buckling factors, the refinement rounds,
+pass/fail) and the multi-start table (:func:`starts_table`: θ0 in deg, weight in lb),
+the JSON-safe form of the engine's result, the "Apply to
 Design page" link and the error banner of a failed run (:func:`failure`).
 """
 from __future__ import annotations
@@ -119,7 +123,158 @@ def result_panel(res: dict) -> list:
     if kb is not None:
         stats.append(_stat("Min buckling factor", f"{kb:.3g}",
                            "panel buckling (critical when below 1)", id="opt-buckling"))
-    return [banner, html.Div(className="summary", children=stats)] + aero_panel(cons)
+    return ([banner, html.Div(className="summary", children=stats)] + verification_panel(res)
+            + aero_panel(cons))
+
+
+def _pct(fraction, digits: int = 2, signed: bool = True) -> str:
+    """A fraction as a percentage (signed, with a true minus sign): 0.0008 -> "+0.08 %"."""
+    return f"{100 * fraction:{'+' if signed else ''}.{digits}f} %".replace("-", "−")
+
+
+def _g(v, digits: int = 4) -> str:
+    v = _f(v)
+    return "–" if v is None else f"{v:.{digits}g}"
+
+
+def _factor(v) -> str:
+    """A buckling factor (dimensionless) to 4 decimals: near 1 the digits matter."""
+    v = _f(v)
+    return "–" if v is None else f"{v:.4f}"
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}{'' if n == 1 else 's'}"
+
+
+def strain_line(strain: dict) -> str:
+    """The dense strain maximum in % of the allowable (above it: over; below: margin),
+    its worst point (layer, case, x and y in in) and the grid."""
+    g = _f(strain.get("max_g"))
+    if g is None:
+        return "Strain: not checked"
+    w = strain.get("worst") or {}
+    where = ", ".join(p for p in (
+        str(w.get("layer") or ""), str(w.get("case") or ""),
+        f"x = {_f(w['x']):.1f} in" if _f(w.get("x")) is not None else "",
+        f"y = {_f(w['y']):.1f} in" if _f(w.get("y")) is not None else "") if p)
+    grid = strain.get("grid") or []
+    on = (f" on a {' × '.join(str(int(n)) for n in grid)} grid per segment (chordwise × spanwise"
+          + (f", {int(strain['points']):,} points" if strain.get("points") else "")
+          + (f", {int(strain['local_maxima'])} local maxima between them"
+             if strain.get("local_maxima") else "") + ")"
+          if len(grid) == 2 else "")
+    return (f"Strain: maximum {_pct(g)} of the allowable ({'over' if g > 0 else 'margin'}"
+            + (f"; worst: {where}" if where else "") + ")" + on)
+
+
+def gauge_line(gauge: dict) -> str | None:
+    """The thinnest layer or laminate (in) against t_min and the thickest laminate (in)
+    against t_max on the same grid."""
+    if not gauge:
+        return None
+    rule = gauge.get("rule") or "laminate"
+    thin = gauge.get("min_layer") if rule == "layer" else gauge.get("min_laminate")
+    text = (f"Gauge ({rule} rule): thinnest {_g(thin)} in (t_min {_g(gauge.get('t_min'))} in), "
+            f"thickest laminate {_g(gauge.get('max_laminate'))} in (t_max {_g(gauge.get('t_max'))} in)")
+    return text + ("; a layer of negative thickness" if gauge.get("negative_layer") else "")
+
+
+def buckling_line(buck: dict, panel_order=None) -> str | None:
+    """The panel order of the sizing and the check order, the minimum factor at the check
+    order (and at the sizing order), the largest order-to-order change."""
+    if not buck:
+        return None
+    p, c = buck.get("order", panel_order), buck.get("check_order")
+    text = (f"Panel buckling: panel order {p}, checked at order {c}: min factor "
+            f"{_factor(buck.get('min_factor'))} at order {c}")
+    if _f(buck.get("min_factor_at_order")) is not None:
+        text += f" ({_factor(buck['min_factor_at_order'])} at order {p})"
+    change = _f(buck.get("max_change"))
+    if change is not None:
+        text += f", order-to-order change up to {_pct(change, signed=False)}"
+        if buck.get("relevant_panels") is not None and buck.get("panels"):
+            text += f" (over {buck['relevant_panels']} of {buck['panels']} panels)"
+    return text + (f"; stacking — {buck['stacking']}" if buck.get("stacking") else "")
+
+
+def refinement_line(rounds: list) -> str:
+    """The number of active-set refinement rounds and what they added."""
+    rounds = rounds or []
+    if not rounds:
+        return "Refinement: 0 rounds"
+    n_strain = sum(len(r.get("strain_points") or []) for r in rounds)
+    n_gauge = sum(len(r.get("gauge_points") or []) for r in rounds)
+    orders = [r["panel_order"] for r in rounds if r.get("panel_order")]
+    added = [f"{n_strain} strain points"] if n_strain else []
+    added += [f"{n_gauge} gauge points"] if n_gauge else []
+    parts = [" and ".join(added) + " added"] if added else []
+    if orders:
+        parts.append("panel order " + " → ".join(str(o) for o in [orders[0][0]] + [o[1] for o in orders]))
+    return f"Refinement: {_plural(len(rounds), 'round')}" + (f" ({'; '.join(parts)})" if parts else "")
+
+
+def verification_panel(res: dict) -> list:
+    """The box of the engine's dense verification of the sized design file (pass/fail,
+    strain, gauge, buckling, refinement) and the multi-start table; [] without one."""
+    ver = res.get("verification") or {}
+    if not ver:
+        return []
+    ok = bool(ver.get("passed"))
+    tol = _f(ver.get("tol"))
+    items = [("strain", strain_line(ver.get("strain") or {})),
+             ("gauge", gauge_line(ver.get("gauge") or {})),
+             ("buckling", buckling_line(ver.get("buckling") or {}, res.get("panel_order"))),
+             ("refinement", refinement_line(res.get("refinement") or []))]
+    head = [html.Strong("Verification: " + ("passed" if ok else "FAILED")),
+            html.Span(" — the sized design file re-analysed on a dense grid"
+                      + (f" (tolerance {100 * tol:g} % of an allowable)" if tol is not None else ""))]
+    box = html.Div(id="opt-verification", className=f"opt-verification {'ok' if ok else 'bad'}",
+                   role="status" if ok else "alert", children=[
+                       html.Div(head), html.Ul([html.Li(text, id=f"opt-verify-{key}")
+                                                for key, text in items if text])])
+    return [box] + starts_table(res.get("starts") or [])
+
+
+def _angles_cell(angles: dict) -> str:
+    """θ0 / θ1 (deg) of the upper skin; the lower skin's too when it differs."""
+    up, lo = angles.get("upper"), angles.get("lower")
+    def pair(a):
+        return f"{float(a[0]):+.1f} / {float(a[1]):+.1f}"
+    if up is None:
+        return pair(lo) if lo is not None else "–"
+    if lo is None or all(abs(float(a) - float(b)) < 1e-9 for a, b in zip(up, lo)):
+        return pair(up)
+    return f"upper {pair(up)}; lower {pair(lo)}"
+
+
+def starts_table(starts: list) -> list:
+    """The short start stage of the multi-start: each start's θ0 (deg), weight (lb),
+    angles θ0 / θ1 (deg), iterations, feasibility and the chosen one; [] without."""
+    if not starts:
+        return []
+    head = html.Thead(html.Tr([html.Th(h) for h in (
+        "Start θ0 (deg)", "Weight (lb)", "θ0 / θ1 (deg)", "Iterations", "Feasible", "Chosen")]))
+    body = []
+    for s in starts:
+        w = _f(s.get("weight"))
+        body.append(html.Tr(className="opt-start-row" + (" chosen" if s.get("chosen") else ""), children=[
+            html.Td(f"{float(s['theta0']):+g}" if float(s["theta0"]) else "0"),
+            html.Td("–" if w is None else f"{w:.2f}"),
+            html.Td(_angles_cell(s.get("angles") or {})),
+            html.Td(str(s.get("iterations", "–"))),
+            html.Td("yes" if s.get("feasible") else "no (g > 0)"),
+            html.Td("✓" if s.get("chosen") else "", className="opt-start-chosen")]))
+    s0 = starts[0]
+    cp = s0.get("check_points") or []
+    stage = (f"Start stage: Ritz order {s0.get('order', '–')}"
+             + (f", {' × '.join(str(n) for n in cp)} check points" if cp else "")
+             + ", a few iterations per start (weights and feasibility of this cheaper problem, "
+             "not of the sized design); the chosen one (the lightest feasible, else the least "
+             "infeasible) goes on to the full problem.")
+    return [html.Table(id="opt-starts", className="results-table opt-starts",
+                       children=[head, html.Tbody(body)]),
+            html.P(stage, id="opt-starts-stage", className="hint")]
 
 
 def aero_panel(cons: dict) -> list:

@@ -43,7 +43,7 @@ import logging
 import dash
 from dash import Input, Output, State, callback, clientside_callback, ctx, dcc, html, no_update
 
-from app import figures
+from app import design_views, figures
 from app.cache import cached_figure, run_with_info
 from app.design_layout import GRAPHS, VALUE_IDS, form, lower_same_options, results, sized_skins_note, stat, sync_js
 from app.design_views import error_box, fmt, lift_caption, margin_case_options, modes_table, sentence, status
@@ -120,6 +120,7 @@ _VALUES = {k: Input(i, "value") for k, i in VALUE_IDS.items()}
         error=Output("design-error", "children"),
         error_hidden=Output("design-error", "hidden"),
         status=Output("design-status", "children"),
+        warnings=Output("design-warnings-wrap", "children"),
         share=Output("design-share-url", "value"),
         table=Output("design-modes-wrap", "children"),
         m_options=Output("design-mode-select", "options"),
@@ -139,7 +140,7 @@ _VALUES = {k: Input(i, "value") for k, i in VALUE_IDS.items()}
 
 def run_design(values, template, m_value, c_value, mc_value=None):
     """Build the design from the inputs, solve it through the cache, fill the tables."""
-    keep = {k: no_update for k in ("current", "status", "share", "table", "m_options",
+    keep = {k: no_update for k in ("current", "status", "warnings", "share", "table", "m_options",
                                    "m_value", "c_options", "c_value", "mc_options", "mc_value")}
     try:
         design = builder.build_design(values, template)
@@ -163,7 +164,7 @@ def run_design(values, template, m_value, c_value, mc_value=None):
     return dict(
         current={"design": design, "hash": result.get("hash")},
         error=None, error_hidden=True,
-        status=status(result, from_cache, design),
+        status=status(result, from_cache, design), warnings=design_views.warnings_box(result),
         share=_share_url(files.encode_design(design)),
         table=modes_table(result),
         m_options=[{"label": str(i + 1), "value": i} for i in range(n_modes)], m_value=m_value,

@@ -69,13 +69,14 @@ LABELS = {   # header text; units are appended from engine.sizing.trade.UNITS (s
     "max_buckling": "max g buckling", "max_lift": "max g lift",
     "max_curvature": "max g curvature", "max_linear": "max g linear",
     "min_buckling_factor": "Min buckling factor", "alpha_deg": "α per aero case",
-    "active": "Active", "iterations": "Iterations", "time_s": "Time", "converged": "Converged",
+    "active": "Active", "starts": "Starts (θ0: weight lb, angles deg)", "panel_order": "Panel order",
+    "iterations": "Iterations", "time_s": "Time", "converged": "Converged",
     "feasible": "Feasible", "message": "Message",
 }
 NUMERIC = {"n_layers", "variables", "weight_upper_lb", "weight_lower_lb", "weight_total_lb",
            "max_strain", "max_flutter", "max_buckling", "max_lift", "max_curvature",
-           "max_linear", "min_buckling_factor", "iterations", "time_s"}
-INTEGER = {"n_layers", "variables", "iterations"}
+           "max_linear", "min_buckling_factor", "panel_order", "iterations", "time_s"}
+INTEGER = {"n_layers", "variables", "iterations", "panel_order"}
 
 
 def label(column: str) -> str:
@@ -292,7 +293,10 @@ def layout(**_query) -> html.Div:
                                     "textAlign": "right", "minWidth": "56px", "maxWidth": "260px",
                                     "overflow": "hidden", "textOverflow": "ellipsis"},
                         style_cell_conditional=[{"if": {"column_id": c}, "textAlign": "left"}
-                                                for c in T.COLUMNS if c not in NUMERIC],
+                                                for c in T.COLUMNS if c not in NUMERIC] + [
+                            # every start's weight and angles: wrapped, not cut off
+                            {"if": {"column_id": "starts"}, "whiteSpace": "normal",
+                             "minWidth": "220px", "maxWidth": "360px"}],
                         style_data_conditional=[
                             {"if": {"filter_query": "{converged} = no"},
                              "backgroundColor": "#fdecea", "color": "#9b2c2c"}],

@@ -27,9 +27,10 @@ import numpy as np
 from numpy.polynomial import legendre as L
 
 
-def buckling_constraints(factors: np.ndarray) -> np.ndarray:
-    """g = 1 - lambda_b (inf factors -> -inf: a panel in tension cannot buckle)."""
-    return 1.0 - np.asarray(factors, float)
+def buckling_constraints(factors: np.ndarray, target: float = 1.0) -> np.ndarray:
+    """g = target - lambda_b, target 1 unless raised to cover an unconverged panel order
+    (inf factors -> -inf: a panel in tension cannot buckle)."""
+    return target - np.asarray(factors, float)
 
 
 def frequency_separation(freqs_hz, labels, r: float = 8.0, on: str = "eigenvalues") -> dict:

@@ -222,7 +222,7 @@ def _starts(prob, design, t0):
     best = min(feasible, key=lambda r: r["weight"]) if feasible else min(recs, key=lambda r: r["max_g"])
     for r in recs:
         r["chosen"] = r is best
-        r["order"], r["check_points"] = START_ORDER, list(START_CHECK_POINTS)
+        r["order"], r["check_points"], r["panel_buckling"] = START_ORDER, list(START_CHECK_POINTS), False
     x = np.array(best["x"])
     for r in recs:
         r.pop("x")
@@ -244,14 +244,22 @@ def _refine(prob, ver, x) -> dict | None:
             step["strain_points"] = pts
             step["max_g_before"] = ver["strain"]["max_g"]
     gauge = ver["gauge"]
-    if gauge["min_g"] > o.verify_tol or gauge["negative_layer"]:
+    thin = gauge["min_g"] > o.verify_tol or gauge["negative_layer"]
+    thick = gauge["max_g"] > o.verify_tol
+    if thin or thick:
         nx, ny = o.verify_grid
         GX, GE = np.meshgrid(np.linspace(-1, 1, nx), np.linspace(-1, 1, ny), indexing="ij")
         gx, ge = GX.ravel(), GE.ravel()
         tc = prob.thickness_coeffs(x).reshape(len(prob.groups), -1)
-        low = np.argsort((CN.gauge_rows(o.nt, gx, ge) @ tc.T).min(axis=1))[:REFINE_POINTS]
-        prob.add_gauge_points(gx[low], ge[low])
-        step["gauge_points"] = [(float(gx[k]), float(ge[k])) for k in low]
+        tg = CN.gauge_rows(o.nt, gx, ge) @ tc.T                   # group thicknesses (npts, ngroups)
+        pick = []
+        if thin:
+            pick += list(np.argsort(tg.min(axis=1))[:REFINE_POINTS])
+        if thick:
+            pick += list(np.argsort(-tg.sum(axis=1))[:REFINE_POINTS])
+        pick = sorted(set(int(k) for k in pick))
+        prob.add_gauge_points(gx[pick], ge[pick])
+        step["gauge_points"] = [(float(gx[k]), float(ge[k])) for k in pick]
     buck = ver.get("buckling")
     # raise the panel order while the factors still move, or while the design that is
     # buckling-feasible at order p is not at p + 2
@@ -262,6 +270,11 @@ def _refine(prob, ver, x) -> dict | None:
         step["buckling_change"] = buck["max_change"]
         step["buckling_min_factor"] = buck["min_factor"]
         prob.set_panel_order(prob.panel_order + 2)
+    elif short:
+        # at the order limit and still short at p + 2: demand the shortfall at order p
+        by = (1.0 - buck["min_factor"]) + 0.5 * o.verify_tol
+        prob.raise_buckling_target(by)
+        step["buckling_target"] = prob.buckling_target
     return step or None
 
 

@@ -74,7 +74,7 @@ class SizingOptions:
                                                 # the design's own path only (UD has no angles)
     start_maxiter: int = 6                      # SLSQP iterations of each start before the best goes on
     start_processes: int = 2                    # parallel processes for the starts (1: in this process)
-    refine_rounds: int = 4                      # active-set rounds: verify densely, add violated points, re-solve
+    refine_rounds: int = 6                      # active-set rounds: verify densely, add violated points, re-solve
     verify_grid: tuple = (31, 41)               # chordwise x spanwise points of the dense verification
     verify_tol: float = 1e-3                    # verified g <= this (0.1 % of an allowable) to be feasible
     maxiter: int = 100

@@ -40,6 +40,7 @@ class PanelBuckling:
         spars = Spars(st.spars.count, st.spars.positions)
         ribs = Ribs(st.ribs.count, st.ribs.positions) if st.ribs else Ribs(0)
         self.panel_order = self.opts.panel_order
+        self.buckling_target = 1.0                 # raised when the order cannot rise further
         self.pset = self.pset_base = cached_panel_set(panel_geometries(self.pf, spars, ribs), order=self.panel_order)
         T = self.cons.T
         ops, rows, ys = [], [], []
@@ -59,6 +60,12 @@ class PanelBuckling:
             rows.append(CN.gauge_rows(self.opts.nt, xi, eta))               # thickness rows (pts, nc)
             ys.append(qf.y)
         self.p_ops, self.p_rows, self.p_y = ops, rows, ys
+
+    def raise_buckling_target(self, by: float):
+        """Demand lambda >= target + by at the current order (the order is at its limit and
+        the check order still finds the design short)."""
+        self.buckling_target += float(by)
+        self._cache_x = self._cache = None
 
     def set_panel_order(self, order: int):
         """Re-mesh every panel's buckling model at Ritz order `order` (the averaging points,

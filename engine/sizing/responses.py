@@ -260,7 +260,7 @@ class Responses:
                 lam_b, dlam_b = self.panel_buckling(x, Qr, dQ)
             else:
                 lam_b = self.panel_buckling(x, Qr)
-            gb = CN.buckling_constraints(lam_b).ravel()
+            gb = CN.buckling_constraints(lam_b, self.buckling_target).ravel()
             clipped = gb < -10.0                  # panels in tension or far from critical
             gb = np.maximum(gb, -10.0)
             g_parts.append(gb)

@@ -371,6 +371,43 @@ def test_lift_and_margin_figures_show_the_engine_numbers():
     assert [o["name"] for o in opts] == [c["name"] for c in r["margins"]["cases"]]
 
 
+def test_the_engine_warnings_and_divergence_are_shown_as_the_engine_returns_them():
+    """Every line of ``results["warnings"]`` in the caution box (none without warnings),
+    and the divergence q (psi) and speed (ft/s) of the aeroelastic block in the caption."""
+    from app import design_views
+
+    plate = engine.run(engine.design.presets.load_design("henson-trapezoidal-plate"))
+    assert plate["warnings"]                       # the engine flags the plate's tip deflection
+    box = design_views.warnings_box(plate)
+    assert box.id == "design-warnings" and "warning-badge" in box.className
+    text = str(box)
+    for line in plate["warnings"]:
+        assert line in text
+    assert "1 engine warning: check this result" in text
+    assert design_views.warnings_box({"warnings": []}) is None
+    assert design_views.warnings_box({}) is None
+    assert design_views.divergence_text(plate) is None         # no aeroelastic result
+
+    two = {"warnings": ["a: beyond the range of linear theory", "b: close to static divergence"]}
+    text = str(design_views.warnings_box(two))
+    assert "2 engine warnings" in text and text.count("Li(") == 2
+
+    res = {"aeroelastic": {"divergence": {"q_psi": 1.2345, "ratio": 1.1, "speed_ft_s": 812.34,
+                                          "eas_ft_s": 700.0, "margin": 0.1}}}
+    assert design_views.divergence_text(res) == (
+        "Divergence: q_D = 1.234 psi (1.1 × flight q), V_D = 812.3 ft/s (700 ft/s EAS)")
+    none = {"aeroelastic": {"divergence": {"q_psi": None, "ratio": None, "speed_ft_s": None,
+                                           "eas_ft_s": None, "margin": None}}}
+    assert "no static divergence root" in design_views.divergence_text(none)
+    jet = engine.run(engine.design.presets.load_design("business-jet"))
+    div = jet["aeroelastic"]["divergence"]
+    caption = str(design_views.lift_caption(jet))
+    assert "design-divergence" in caption
+    assert f"q_D = {design_views.fmt(div['q_psi'])} psi" in caption
+    assert f"V_D = {design_views.fmt(div['speed_ft_s'])} ft/s" in caption
+    assert f"({design_views.fmt(div['ratio'])} × flight q)" in caption
+
+
 # ------------------------------------------------------------------ browser
 
 TIMINGS_FILE = Path("/tmp/steerwing-design-timings.json")
@@ -649,6 +686,13 @@ def test_design_page_flight_lift_and_margins(dash_duo, dash_app):
         timeout=60, msg="no rigid and elastic lift")
     until(lambda: "linear-range" in _text(dash_duo, "#design-lift-caption"), timeout=20)
     assert "7" in _text(dash_duo, "#design-lift-iterations")
+    from app import design_views
+
+    jet = engine.run(engine.design.presets.load_design("business-jet"))
+    assert _text(dash_duo, "#design-divergence") == design_views.divergence_text(jet)
+    assert _text(dash_duo, "#design-divergence").startswith("Divergence: q_D = ")
+    for line in jet["warnings"]:
+        assert line in _text(dash_duo, "#design-warnings")
     import re
 
     num = re.compile(r"min [+-]\d+\.\d{3}")
@@ -672,6 +716,42 @@ def test_design_page_flight_lift_and_margins(dash_duo, dash_app):
     dash_duo.driver.execute_script("arguments[0].scrollIntoView({block: 'center'})", el)
     time.sleep(0.3)
     dash_duo.driver.save_screenshot("/tmp/steerwing-design-margins.png")
+    severe = [e for e in dash_duo.get_logs() if e.get("level") == "SEVERE"]
+    assert severe == [], "browser console errors"
+
+
+@pytest.mark.browser
+def test_design_page_shows_the_engine_warnings(dash_duo, dash_app):
+    """The trapezoidal plate's tip deflection is beyond the linear range: the page lists
+    the engine's warning; a design without warnings shows no box."""
+    from dash.testing.wait import until
+
+    plate = engine.run(engine.design.presets.load_design("henson-trapezoidal-plate"))
+    assert plate["warnings"]
+    dash_duo.start_server(dash_app)
+    dash_duo.wait_for_page(url=f"{dash_duo.server_url}/design?preset=henson-trapezoidal-plate", timeout=20)
+    until(lambda: _text(dash_duo, "#design-warnings"), timeout=40, msg="no warnings box")
+    box = dash_duo.find_element("#design-warnings")
+    assert box.is_displayed() and "warning-box" in box.get_attribute("class")
+    text = box.text
+    for line in plate["warnings"]:
+        assert line in text, (line, text)
+    assert "beyond the range of linear theory" in text and "% of the semispan" in text
+    items = dash_duo.find_elements("#design-warnings li")
+    assert [li.text for li in items] == plate["warnings"]
+    _wait_idle(dash_duo)
+    dash_duo.driver.execute_script("window.scrollTo(0, 0);")
+    time.sleep(0.3)
+    dash_duo.driver.save_screenshot("/tmp/steerwing-design-warnings.png")
+
+    # the default wing is within the linear range: no box
+    assert engine.run(presets.default_design())["warnings"] == []
+    dash_duo.driver.get(f"{dash_duo.server_url}/design")
+    f_default = engine.run(presets.default_design())["modes"]["frequencies_hz"][0]
+    until(lambda: _f1(dash_duo) == pytest.approx(f_default, rel=1e-4), timeout=40,
+          msg="the default design did not appear")
+    _wait_idle(dash_duo)
+    assert dash_duo.find_elements("#design-warnings") == []
     severe = [e for e in dash_duo.get_logs() if e.get("level") == "SEVERE"]
     assert severe == [], "browser console errors"
 

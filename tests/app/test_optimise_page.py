@@ -85,6 +85,111 @@ def test_a_failed_result_says_so(dash_app):
     assert str(opt_views.result_panel(res)[0].className) == "opt-verdict ok"
 
 
+def _verified_result(**over):
+    """A sizing result (SizingResult.to_dict() as the page receives it) with the engine's
+    dense verification, two refinement rounds and four starts."""
+    res = {"converged": False, "feasible": False,
+           "message": "infeasible: the dense verification fails: strain +0.08 % over the allowable",
+           "weight": 23.83, "weight_breakdown": {"upper": 11.915, "lower": 11.915},
+           "constraints": {"max": {"strain": 0.0008, "buckling": 0.0049}, "buckling_min_factor": 0.9951},
+           "active": ["strain", "buckling"],
+           "variables": {"family": "VAT", "angles": {"upper": [-35.6, -44.6], "lower": [-35.6, -44.6]}},
+           "seconds": 37.2, "iterations": 15, "panel_order": 9,
+           "verification": {
+               "strain": {"max_g": 0.0008, "max_strain_over_allowable": 1.0008,
+                          "worst": {"g": 0.0008, "case": "pressure -0.5 psi", "layer": "upper 1 (+45)",
+                                    "x": 43.4823, "y": 38.1, "xi": -0.34, "eta": -0.6, "segment": 0},
+                          "grid": [31, 41], "points": 1271, "local_maxima": 8},
+               "gauge": {"rule": "laminate", "t_min": 0.02, "t_max": 2.0, "min_layer": 0.00255,
+                         "min_laminate": 0.025516, "max_laminate": 0.176827, "min_g": -0.27,
+                         "max_g": -0.91, "negative_layer": False},
+               "buckling": {"order": 9, "check_order": 11, "panels": 72, "min_factor": 0.99511,
+                            "min_factor_at_order": 0.99704, "max_change": 0.0288, "relevant_panels": 36,
+                            "stacking": "smeared: D = A h^2 / 12 at the panel centroid"},
+               "passed": False, "tol": 0.001},
+           "refinement": [{"strain_points": [[0.1, 0.2], [0.3, 0.4]], "max_g_before": 0.01},
+                          {"panel_order": [7, 9], "buckling_change": 0.05, "buckling_min_factor": 0.97}],
+           "starts": [
+               {"theta0": -45.0, "weight": 23.8310, "angles": {"upper": [-35.62, -44.59], "lower": [-35.62, -44.59]},
+                "feasible": True, "chosen": True, "iterations": 4, "order": 4, "check_points": [4, 5]},
+               {"theta0": 0.0, "weight": 24.1, "angles": {"upper": [0.0, 0.0], "lower": [10.0, -5.0]},
+                "feasible": False, "chosen": False, "iterations": 6, "order": 4, "check_points": [4, 5]}]}
+    res.update(over)
+    return res
+
+
+def _texts(component) -> str:
+    """The visible text of a component tree, its pieces joined by spaces."""
+    if component is None:
+        return ""
+    if isinstance(component, (str, int, float)):
+        return str(component)
+    if isinstance(component, (list, tuple)):
+        return " ".join(_texts(c) for c in component)
+    return _texts(getattr(component, "children", None))
+
+
+def _by_id(component, wanted):
+    if isinstance(component, (list, tuple)):
+        return next((f for f in (_by_id(c, wanted) for c in component) if f is not None), None)
+    if getattr(component, "id", None) == wanted:
+        return component
+    children = getattr(component, "children", None)
+    return None if children is None or isinstance(children, str) else _by_id(children, wanted)
+
+
+def test_the_verification_and_starts_are_shown(dash_app):
+    import app.optimise_views as opt_views
+
+    res = _verified_result()
+    panel = opt_views.result_panel(res)
+    box = _by_id(panel, "opt-verification")
+    assert box is not None and box.className == "opt-verification bad" and box.role == "alert"
+    text = _texts(box)
+    assert "Verification: FAILED" in text and "tolerance 0.1 % of an allowable" in text
+    strain = _texts(_by_id(box, "opt-verify-strain"))
+    assert strain == ("Strain: maximum +0.08 % of the allowable (over; worst: upper 1 (+45), "
+                      "pressure -0.5 psi, x = 43.5 in, y = 38.1 in) on a 31 × 41 grid per segment "
+                      "(chordwise × spanwise, 1,271 points, 8 local maxima between them)")
+    gauge = _texts(_by_id(box, "opt-verify-gauge"))
+    assert gauge == ("Gauge (laminate rule): thinnest 0.02552 in (t_min 0.02 in), "
+                     "thickest laminate 0.1768 in (t_max 2 in)")
+    buck = _texts(_by_id(box, "opt-verify-buckling"))
+    assert buck.startswith("Panel buckling: panel order 9, checked at order 11: min factor 0.9951 "
+                           "at order 11 (0.9970 at order 9), order-to-order change up to 2.88 % "
+                           "(over 36 of 72 panels)")
+    assert "smeared" in buck
+    assert _texts(_by_id(box, "opt-verify-refinement")) == (
+        "Refinement: 2 rounds (2 strain points added; panel order 7 → 9)")
+
+    table = _by_id(panel, "opt-starts")
+    head, body = table.children
+    assert [th.children for th in head.children.children] == [
+        "Start θ0 (deg)", "Weight (lb)", "θ0 / θ1 (deg)", "Iterations", "Feasible", "Chosen"]
+    rows = [[_texts(td) for td in tr.children] for tr in body.children]
+    assert rows == [["-45", "23.83", "-35.6 / -44.6", "4", "yes", "✓"],
+                    ["0", "24.10", "upper +0.0 / +0.0; lower +10.0 / -5.0", "6", "no (g > 0)", ""]]
+    assert "chosen" in body.children[0].className and "chosen" not in body.children[1].className
+    assert _texts(_by_id(panel, "opt-starts-stage")).startswith("Start stage: Ritz order 4, 4 × 5 check points")
+
+    # a verified design with a strain margin, no buckling, no refinement, no starts (UD)
+    ver = dict(res["verification"], passed=True)
+    ver.pop("buckling")
+    ver["strain"] = dict(ver["strain"], max_g=-0.6223)
+    res = _verified_result(verification=ver, refinement=[], starts=[], converged=True, feasible=True,
+                           message="Optimization terminated successfully", panel_order=None)
+    panel = opt_views.result_panel(res)
+    box = _by_id(panel, "opt-verification")
+    assert box.className == "opt-verification ok" and "Verification: passed" in _texts(box)
+    assert _texts(_by_id(box, "opt-verify-strain")).startswith(
+        "Strain: maximum −62.23 % of the allowable (margin; worst: upper 1 (+45)")
+    assert _by_id(box, "opt-verify-buckling") is None and _by_id(panel, "opt-starts") is None
+    assert _texts(_by_id(box, "opt-verify-refinement")).startswith("Refinement: 0 rounds")
+    # a result without a verification (an older engine) shows none
+    res.pop("verification")
+    assert _by_id(opt_views.result_panel(res), "opt-verification") is None
+
+
 
 
 def _select(dash_duo, selector, value):
@@ -147,6 +252,11 @@ def test_optimise_page_runs_and_cancels(dash_duo, dash_app):
     verdict = dash_duo.find_element("#opt-verdict")
     assert verdict.text.startswith("Converged"), verdict.text
     assert "bad" not in verdict.get_attribute("class")
+    ver = dash_duo.find_element("#opt-verification")              # the engine's dense re-check
+    assert ver.text.startswith("Verification: passed") and "% of the allowable" in ver.text
+    from engine.sizing import SizingOptions
+    assert f"{' × '.join(str(n) for n in SizingOptions().verify_grid)} grid" in ver.text
+    assert dash_duo.find_elements("#opt-starts") == []             # UD: no start angles
     rows = _history_rows(dash_duo)
     assert len(rows) >= 1 and rows[0].text == "1"
     _screenshot(dash_duo, SCREENSHOT.replace(".png", "-converged.png"))

@@ -89,6 +89,12 @@ def test_every_column_has_a_header_with_its_unit(dash_app):
                            "min_buckling_factor": 2.25, "max_lift": None, "converged": True}])
     assert rows[0]["aero_loads"] == "elastic" and rows[0]["min_buckling_factor"] == 2.25
     assert rows[0]["converged"] == "yes"
+    # the multi-start and the converged panel order of each sizing
+    assert names["starts"] == "Starts (θ0: weight lb, angles deg)" and names["panel_order"] == "Panel order"
+    assert types["starts"] == "text" and types["panel_order"] == "numeric"
+    starts = "-45: 23.8 lb (-35.6/-44.6) *; +0: 24.1 lb (0.0/0.0) (g > 0)"
+    rows = tr.table_rows([{"case": "b", "starts": starts, "panel_order": 9}])
+    assert rows[0]["starts"] == starts and rows[0]["panel_order"] == 9
 
 
 
