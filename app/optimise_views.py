@@ -249,18 +249,21 @@ def _angles_cell(angles: dict) -> str:
 
 
 def starts_table(starts: list) -> list:
-    """The short start stage of the multi-start: each start's θ0 (deg), weight (lb),
-    angles θ0 / θ1 (deg), iterations, feasibility and the chosen one; [] without."""
+    """The short start stage of the multi-start: each start's θ0 (deg), weight (lb), the
+    weight of its design thickened to feasibility (lb), angles θ0 / θ1 (deg), iterations,
+    feasibility and the chosen one; [] without."""
     if not starts:
         return []
     head = html.Thead(html.Tr([html.Th(h) for h in (
-        "Start θ0 (deg)", "Weight (lb)", "θ0 / θ1 (deg)", "Iterations", "Feasible", "Chosen")]))
+        "Start θ0 (deg)", "Weight (lb)", "Thickened to feasible (lb)", "θ0 / θ1 (deg)", "Iterations",
+        "Feasible", "Chosen")]))
     body = []
     for s in starts:
-        w = _f(s.get("weight"))
+        w, wf = _f(s.get("weight")), _f(s.get("weight_feasible"))
         body.append(html.Tr(className="opt-start-row" + (" chosen" if s.get("chosen") else ""), children=[
             html.Td(f"{float(s['theta0']):+g}" if float(s["theta0"]) else "0"),
             html.Td("–" if w is None else f"{w:.2f}"),
+            html.Td("–" if wf is None else f"{wf:.2f}"),
             html.Td(_angles_cell(s.get("angles") or {})),
             html.Td(str(s.get("iterations", "–"))),
             html.Td("yes" if s.get("feasible") else "no (g > 0)"),
@@ -269,9 +272,9 @@ def starts_table(starts: list) -> list:
     cp = s0.get("check_points") or []
     stage = (f"Start stage: Ritz order {s0.get('order', '–')}"
              + (f", {' × '.join(str(n) for n in cp)} check points" if cp else "")
-             + ", a few iterations per start (weights and feasibility of this cheaper problem, "
-             "not of the sized design); the chosen one (the lightest feasible, else the least "
-             "infeasible) goes on to the full problem.")
+             + ", a few iterations per start, no panel buckling (weights and feasibility of this "
+             "cheaper problem, not of the sized design); the chosen one, lightest once thickened "
+             "until every constraint holds, goes on to the full problem.")
     return [html.Table(id="opt-starts", className="results-table opt-starts",
                        children=[head, html.Tbody(body)]),
             html.P(stage, id="opt-starts-stage", className="hint")]

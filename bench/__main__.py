@@ -91,24 +91,41 @@ def bench_aero(repeat: int):
 
 
 def bench_optimize():
-    """Sizings of the business jet at order 8, 2.5 g and -1 g trimmed: the dissertation's
-    case 6c (VAT, 4 layers, 27 + 2 variables, strain + flutter + ply %) on rigid and on
-    elastic lattice loads, and case 6b with panel buckling (exact buckling derivatives)."""
+    """Sizings of the business jet at order 8, 2.5 g and -1 g trimmed, each with the
+    whole-skin strain treatment (dense verification and active-set refinement) and the
+    four starts of the angle variables: the dissertation's case 6c (VAT, 4 layers, 27 + 2
+    variables, strain + flutter + ply %) on rigid and on elastic lattice loads, case 6b
+    with converged panel buckling on the preset's eight spars and on three, case 2b, and
+    the 18-case Table 6-3 matrix on two processes."""
+    from engine.design.matrix import load_matrix
     from engine.design.presets import load_design
     from engine.sizing import SizingOptions, optimize
+    from engine.sizing.trade import run_matrix
     rows = []
-    for label, kw in (("sizing 6c (VAT, 4 layers, strain+flutter+ply%), rigid loads",
-                       dict(ply_percent_bounds=(0.1, 0.6))),
-                      ("sizing 6c, elastic loads", dict(ply_percent_bounds=(0.1, 0.6), aero_loads="elastic")),
-                      ("sizing 6b + panel buckling, rigid loads", dict(buckling=True))):
+    for label, kw, spars in (("sizing 6c (VAT, 4 layers, strain+flutter+ply%), rigid loads",
+                              dict(ply_percent_bounds=(0.1, 0.6)), None),
+                             ("sizing 6c, elastic loads", dict(ply_percent_bounds=(0.1, 0.6), aero_loads="elastic"), None),
+                             ("sizing 6b + converged panel buckling, 8 spars, rigid loads", dict(buckling=True), None),
+                             ("sizing 6b + converged panel buckling, 3 spars, rigid loads", dict(buckling=True), 3),
+                             ("sizing 2b (UDrot, 1 layer, strain+flutter), rigid loads",
+                              dict(family="UDrot", n_layers=1), None)):
         d = load_design("business-jet")
         d["order"] = 8
-        o = SizingOptions(family="VAT", n_layers=4, nt=(3, 3), flutter=True, load_factors=(2.5, -1.0),
-                          use_design_loads=False, maxiter=200, **kw)
+        if spars:
+            d["structure"]["spars"] = dict(d["structure"]["spars"], count=spars)
+            d["structure"]["spars"].pop("positions", None)
+        o = SizingOptions(**{**dict(family="VAT", n_layers=4, nt=(3, 3), flutter=True, load_factors=(2.5, -1.0),
+                                    use_design_loads=False, maxiter=200), **kw})
         t = time.perf_counter()
         r = optimize(d, o)
         rows.append({"case": label, "total_s": time.perf_counter() - t, "iterations": r.iterations,
-                     "weight_lb": r.weight, "converged": r.converged, "message": r.message})
+                     "weight_lb": r.weight, "feasible": r.feasible, "converged": r.converged,
+                     "refinement_rounds": len(r.refinement), "panel_order": r.panel_order,
+                     "verified_max_strain_g": r.verification["strain"]["max_g"]})
+    t = time.perf_counter()
+    table = run_matrix(load_matrix("henson-table-6-3"), processes=2)
+    rows.append({"case": "Table 6-3 matrix, 18 cases, 2 processes", "total_s": time.perf_counter() - t,
+                 "all_feasible": all(r.get("feasible") for r in table)})
     return rows
 
 

@@ -93,9 +93,9 @@ def optimize(design, options: SizingOptions | None = None, callback=None, x0=Non
     """Minimise skin weight with SLSQP, then make the answer signable.
 
     With angle variables (UDrot, VAT) and `starts`, every start angle runs
-    `start_maxiter` iterations first (in `start_processes` processes); the lightest
-    feasible one goes on to convergence, and every start is reported (`starts`), so the
-    spread of local optima is visible.
+    `start_maxiter` iterations first (in `start_processes` processes); the one lightest
+    once thickened to feasibility goes on to convergence, and every start is reported
+    (`starts`), so the spread of local optima is visible.
 
     After each SLSQP run the sized design file is re-analysed independently on a dense
     grid (`engine.sizing.verify`): where the strain exceeds the allowable between the
@@ -185,8 +185,12 @@ def _start_run(prob, theta0: float, t0: float) -> dict:
     r = prob.evaluate(xs, grad=False)
     A, lb = prob.linear_constraints()
     gmax = max(float(r["g"].max()) if len(r["g"]) else -np.inf, float(np.max(lb - A @ xs)) if len(lb) else -np.inf)
-    return {"theta0": float(theta0), "weight": prob.weight(xs), "angles": prob.angles_of(xs),
-            "feasible": bool(gmax <= 1e-4), "max_g": gmax, "iterations": n, "converged": ok, "x": xs.tolist()}
+    # a short run often ends a little infeasible: compare the starts by the weight of
+    # their designs thickened until every constraint holds
+    xf = prob.feasible_from(xs)
+    return {"theta0": float(theta0), "weight": prob.weight(xs), "weight_feasible": prob.weight(xf),
+            "angles": prob.angles_of(xs), "feasible": bool(gmax <= 1e-4), "max_g": gmax, "iterations": n,
+            "converged": ok, "x": xs.tolist()}
 
 
 START_ORDER = 4               # Ritz order of the start stage (the variables do not depend on it)
@@ -208,8 +212,8 @@ def _start_worker(design, options, theta0: float) -> dict:
 
 def _starts(prob, design, t0):
     """Every start's short run on the cheap start problem (in parallel processes when
-    `start_processes` > 1); the lightest feasible one (or the least infeasible) goes on
-    to the full problem.  Returns (records, x)."""
+    `start_processes` > 1); the one whose design is lightest once thickened to
+    feasibility goes on to the full problem.  Returns (records, x)."""
     o = prob.opts
     if o.start_processes > 1:
         from concurrent.futures import ProcessPoolExecutor
@@ -218,8 +222,7 @@ def _starts(prob, design, t0):
     else:
         cheap = _start_problem(design, o)
         recs = [_start_run(cheap, th, t0) for th in o.starts]
-    feasible = [r for r in recs if r["feasible"]]
-    best = min(feasible, key=lambda r: r["weight"]) if feasible else min(recs, key=lambda r: r["max_g"])
+    best = min(recs, key=lambda r: r["weight_feasible"])
     for r in recs:
         r["chosen"] = r is best
         r["order"], r["check_points"], r["panel_buckling"] = START_ORDER, list(START_CHECK_POINTS), False

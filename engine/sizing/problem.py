@@ -101,15 +101,22 @@ class SizingProblem(SkinVariables, StiffnessSensitivities, PanelBuckling, Respon
         return self.feasible_from(x)
 
     def feasible_from(self, x) -> np.ndarray:
-        """x with all thicknesses scaled up until the constraints (gauge rows included)
-        hold with a 2 % margin: strains fall roughly as 1 / t."""
+        """x with all thicknesses scaled up until the constraints that thickening relieves
+        (strain, panel buckling, the gauge rows) hold with a 2 % margin: strains fall
+        roughly as 1 / t.  Constraints that uniform thickening does not move (curvature,
+        the frequency ratio, lift, the peak thickness) are left to the optimiser."""
         x = np.array(x, float)
         A, lb = self.linear_constraints()
         gauge = self.linear_kinds == "gauge"     # scaling the thickness up helps these rows only
         for _ in range(12):
             lin = (A @ x - lb)[gauge]
             r = self.evaluate(x, grad=False)
-            gmax = float(r["g"].max()) if len(r["g"]) else -1.0
+            g, k = [], 0
+            for name, n in r["names"]:
+                if name in ("strain", "buckling") and n:
+                    g.append(float(np.max(r["g"][k:k + n])))
+                k += n
+            gmax = max(g) if g else -1.0
             if gmax <= -0.02 and (not len(lin) or lin.min() >= 0):
                 break
             # strains fall roughly as 1 / t: scale by the worst ratio at once, 10 % over

@@ -120,15 +120,15 @@ def run_case(matrix: dict, case: dict) -> dict:
 
 
 def _starts_text(starts: list) -> str | None:
-    """Every start of a sizing after its short start stage: theta0 -> weight (lb) and
-    angles theta0/theta1 (deg); `*` the chosen one, `(g > 0)` not yet feasible."""
+    """Every start of a sizing after its short start stage: theta0 -> the weight (lb) of its
+    design thickened to feasibility, and its angles theta0/theta1 (deg); `*` the chosen one."""
     if not starts:
         return None
     parts = []
     for s in starts:
         th = s["angles"].get("upper", next(iter(s["angles"].values())))
-        parts.append(f"{s['theta0']:+g}: {s['weight']:.1f} lb ({th[0]:.1f}/{th[1]:.1f})"
-                     + (" *" if s.get("chosen") else "") + ("" if s["feasible"] else " (g > 0)"))
+        parts.append(f"{s['theta0']:+g}: {s['weight_feasible']:.1f} lb ({th[0]:.1f}/{th[1]:.1f})"
+                     + (" *" if s.get("chosen") else ""))
     return "; ".join(parts)
 
 
@@ -170,6 +170,7 @@ def run_matrix(matrix: dict, processes: int | None = None, progress=None) -> lis
         for j in range(len(cases)):
             if j != i and keys[j] is not None and keys[j] == keys[i] and rows[j] is None:
                 rows[j] = dict(row, case=cases[j].get("case"), time_s=0.0,
+                               constraints="+".join(cases[j].get("constraints", ["strain"])),
                                message=f"same problem as case {row['case']}: {row.get('message', '')}")
                 done += 1
                 if progress:

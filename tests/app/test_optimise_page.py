@@ -110,9 +110,9 @@ def _verified_result(**over):
            "refinement": [{"strain_points": [[0.1, 0.2], [0.3, 0.4]], "max_g_before": 0.01},
                           {"panel_order": [7, 9], "buckling_change": 0.05, "buckling_min_factor": 0.97}],
            "starts": [
-               {"theta0": -45.0, "weight": 23.8310, "angles": {"upper": [-35.62, -44.59], "lower": [-35.62, -44.59]},
+               {"theta0": -45.0, "weight": 23.8310, "weight_feasible": 24.0, "angles": {"upper": [-35.62, -44.59], "lower": [-35.62, -44.59]},
                 "feasible": True, "chosen": True, "iterations": 4, "order": 4, "check_points": [4, 5]},
-               {"theta0": 0.0, "weight": 24.1, "angles": {"upper": [0.0, 0.0], "lower": [10.0, -5.0]},
+               {"theta0": 0.0, "weight": 24.1, "weight_feasible": 24.5, "angles": {"upper": [0.0, 0.0], "lower": [10.0, -5.0]},
                 "feasible": False, "chosen": False, "iterations": 6, "order": 4, "check_points": [4, 5]}]}
     res.update(over)
     return res
@@ -165,10 +165,11 @@ def test_the_verification_and_starts_are_shown(dash_app):
     table = _by_id(panel, "opt-starts")
     head, body = table.children
     assert [th.children for th in head.children.children] == [
-        "Start θ0 (deg)", "Weight (lb)", "θ0 / θ1 (deg)", "Iterations", "Feasible", "Chosen"]
+        "Start θ0 (deg)", "Weight (lb)", "Thickened to feasible (lb)", "θ0 / θ1 (deg)", "Iterations",
+        "Feasible", "Chosen"]
     rows = [[_texts(td) for td in tr.children] for tr in body.children]
-    assert rows == [["-45", "23.83", "-35.6 / -44.6", "4", "yes", "✓"],
-                    ["0", "24.10", "upper +0.0 / +0.0; lower +10.0 / -5.0", "6", "no (g > 0)", ""]]
+    assert rows == [["-45", "23.83", "24.00", "-35.6 / -44.6", "4", "yes", "✓"],
+                    ["0", "24.10", "24.50", "upper +0.0 / +0.0; lower +10.0 / -5.0", "6", "no (g > 0)", ""]]
     assert "chosen" in body.children[0].className and "chosen" not in body.children[1].className
     assert _texts(_by_id(panel, "opt-starts-stage")).startswith("Start stage: Ritz order 4, 4 × 5 check points")
 

@@ -2,7 +2,9 @@
 starts.  Reference (issue 12, item 5): case 2b of Table 6-3 started from theta = +30 deg
 alone "converges" to a local optimum far heavier than from the default start; with the
 starts {-45, -20, 0, +20} deg the lightest feasible start goes on, so the result is no
-heavier than any single start's, and every start is reported."""
+heavier than any single start's, and every start is reported.  The starts are compared
+by the weight of their short-stage designs thickened to feasibility (a short run may end a
+little infeasible)."""
 from dataclasses import replace
 
 import pytest
@@ -24,7 +26,9 @@ def test_best_of_several_starts_is_kept_and_every_start_reported():
     assert [s["theta0"] for s in multi.starts] == [-45.0, -20.0, 0.0, 20.0]
     assert sum(s["chosen"] for s in multi.starts) == 1
     chosen = next(s for s in multi.starts if s["chosen"])
-    assert chosen["feasible"] and chosen["weight"] == min(s["weight"] for s in multi.starts if s["feasible"])
+    # compared by the weight of each start's design thickened until every constraint holds
+    assert chosen["weight_feasible"] == min(s["weight_feasible"] for s in multi.starts)
+    assert all(s["weight_feasible"] >= s["weight"] * (1 - 1e-9) for s in multi.starts)
     single = optimize(_design(m), replace(opts, starts=(30.0,)))
     assert single.feasible
     assert multi.weight <= single.weight * (1 + 1e-3)
