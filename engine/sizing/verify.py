@@ -31,8 +31,7 @@ from ..design.flight import flight_condition
 from ..geometry.substructure import Ribs, Spars
 from ..structures.allowables import strain_constraints
 from ..structures.from_design import build_model, load_vector, planform_of
-from ..structures.panels import cached_panel_set, panel_geometries, panel_states
-from ..structures.wing import legendre_field
+from ..structures.panels import cached_panel_set, panel_geometries, panel_states, skin_layers_at
 
 VERIFY_GRID = (31, 41)          # chordwise x spanwise points per segment
 BUCKLING_RELEVANT = 2.0         # panels whose factor is below this count for convergence
@@ -71,20 +70,6 @@ def case_displacements(model, pf, design, opts, flight_weight):
     return np.column_stack(Q), names
 
 
-def _skin_thickness(model, surf, segs, xi, eta):
-    """Per layer of a skin, its thickness (nlayer, npts), in."""
-    out = []
-    for ly in model.layers:
-        if ly.surface != surf:
-            continue
-        t = np.zeros(len(segs))
-        for s in np.unique(segs):
-            m = segs == s
-            t[m] = legendre_field(ly.thickness[s], xi[m], eta[m])
-        out.append(t)
-    return np.array(out)
-
-
 def verify(sized: dict, opts, flight_weight: float | None, *, skins=("upper", "lower"),
            grid=VERIFY_GRID, panel_order: int | None = None, tol: float = 1e-3) -> dict:
     """The verification of the sized design file `sized` under the options `opts` (see
@@ -114,7 +99,7 @@ def verify(sized: dict, opts, flight_weight: float | None, *, skins=("upper", "l
     gauge = {"rule": rule, "t_min": t_min, "t_max": opts.t_max, "min_layer": None, "min_laminate": None,
              "max_laminate": None}
     for surf in ("upper", "lower"):
-        t = _skin_thickness(model, surf, segs, xi, eta)
+        t = np.array([tl for _, tl, _ in skin_layers_at(model, surf, x, y)])
         if not len(t):
             continue
         tot = t.sum(axis=0)

@@ -303,21 +303,29 @@ def panel_geometries(planform, spars, ribs) -> list[PanelGeometry]:
     return out
 
 
-def skin_laminate_at(model, surface: str, x, y):
-    """(A, S, h) of one skin's layers at points (wing axes): A (n, 3, 3), S (n, 2, 2), h (n,)."""
+def skin_layers_at(model, surface: str, x, y) -> list:
+    """[(layer, thickness (n,), fibre angle from +x (n,), deg)] of one skin's layers at
+    points, in their design order."""
     seg, xi, eta = model.locate(x, y)
-    n = len(seg)
-    A = np.zeros((n, 3, 3))
-    S = np.zeros((n, 2, 2))
-    h = np.zeros(n)
+    out = []
     for ly in model.layers:
         if ly.surface != surface:
             continue
-        t = np.zeros(n)
+        t = np.zeros(len(seg))
         for s in np.unique(seg):
             m = seg == s
             t[m] = legendre_field(ly.thickness[s], xi[m], eta[m])
-        th = ly.angle(np.asarray(x, float), np.asarray(y, float))
+        out.append((ly, t, ly.angle(np.asarray(x, float), np.asarray(y, float))))
+    return out
+
+
+def skin_laminate_at(model, surface: str, x, y):
+    """(A, S, h) of one skin's layers at points (wing axes): A (n, 3, 3), S (n, 2, 2), h (n,)."""
+    n = len(np.atleast_1d(x))
+    A = np.zeros((n, 3, 3))
+    S = np.zeros((n, 2, 2))
+    h = np.zeros(n)
+    for ly, t, th in skin_layers_at(model, surface, x, y):
         A += qbar(ly.material, th) * t[:, None, None]
         S += qbar_shear(ly.material, th) * t[:, None, None]
         h += t
@@ -342,20 +350,11 @@ def skin_resultants(model, q: np.ndarray, surface: str, x, y) -> np.ndarray:
 def skin_bending_at(model, surface: str, x, y, stacking: str = "smeared") -> np.ndarray:
     """D (n, 3, 3) of one skin at points: sum_k Qbar_k W_k(t) over its layers in their
     design order, with the bending weights of `stacking` (`engine.structures.stacking`)."""
-    seg, xi, eta = model.locate(x, y)
-    n = len(seg)
-    Qs, ts = [], []
-    for ly in model.layers:
-        if ly.surface != surface:
-            continue
-        t = np.zeros(n)
-        for s in np.unique(seg):
-            m = seg == s
-            t[m] = legendre_field(ly.thickness[s], xi[m], eta[m])
-        Qs.append(qbar(ly.material, ly.angle(np.asarray(x, float), np.asarray(y, float))))
-        ts.append(t)
-    if not ts:
-        return np.zeros((n, 3, 3))
+    layers = skin_layers_at(model, surface, x, y)
+    if not layers:
+        return np.zeros((len(np.atleast_1d(x)), 3, 3))
+    Qs = [qbar(ly.material, th) for ly, _, th in layers]
+    ts = [t for _, t, _ in layers]
     W, _ = bending_weights(np.array(ts).T, stacking)                     # (n, nlayer)
     return np.einsum("lnij,nl->nij", np.array(Qs), W)
 

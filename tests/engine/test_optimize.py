@@ -93,15 +93,16 @@ def test_an_infeasible_request_is_reported_as_infeasible():
     assert res.message.startswith("infeasible")
 
 
-@pytest.mark.parametrize("loads", ["rigid", "elastic"])
-def test_panel_buckling_sensitivities_match_differences(loads):
+@pytest.mark.parametrize("loads, stacking", [("rigid", "smeared"), ("elastic", "smeared"), ("rigid", "repeat-1")])
+def test_panel_buckling_sensitivities_match_differences(loads, stacking):
     """Exact buckling-factor derivatives (panel states and buckling modes) against
-    central differences of the most critical panel, every variable."""
+    central differences of the most critical panel, every variable; smeared D = A h^2/12
+    and a stacking sequence (D = sum Qbar_k W_k(t), engine.structures.stacking)."""
     d = load_design("business-jet")
     d["order"] = 5
     p = SizingProblem(d, SizingOptions(family="VAT", n_layers=4, nt=(2, 2), buckling=True, strain=False,
                                        curvature=False, load_factors=(2.5,), use_design_loads=False,
-                                       panel_order=5, aero_loads=loads))
+                                       panel_order=5, aero_loads=loads, stacking=stacking, starts=None))
     x = p.initial_x()
     r = p.evaluate(x)
     k = int(np.argmax(r["g"]))

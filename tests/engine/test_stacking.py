@@ -53,25 +53,18 @@ def test_weights_sum_and_limit():
         repeats("stacked")
 
 
-def test_buckling_derivatives_with_a_stacking_sequence():
+def test_a_stacking_sequence_changes_the_sized_problems_buckling():
+    """(Its exact derivatives are checked against central differences in
+    tests/engine/test_optimize.py::test_panel_buckling_sensitivities_match_differences.)"""
     d = load_design("business-jet")
     d["order"] = 5
-    p = SizingProblem(d, SizingOptions(family="VAT", n_layers=4, nt=(2, 2), buckling=True, strain=False,
-                                       curvature=False, load_factors=(2.5,), use_design_loads=False,
-                                       panel_order=5, stacking="repeat-1", starts=None))
-    x = p.initial_x()
-    r = p.evaluate(x)
-    k = int(np.argmax(r["g"]))
-    for j in range(p.nx):
-        h = 2e-5 if j < p.n_t else 1e-3
-        e = np.zeros(p.nx)
-        e[j] = h
-        num = (p.evaluate(x + e, grad=False)["g"][k] - p.evaluate(x - e, grad=False)["g"][k]) / (2 * h)
-        assert r["dg"][k, j] == pytest.approx(num, rel=1e-4 if j < p.n_t else 1e-3, abs=1e-7), j
-    smeared = SizingProblem(d, SizingOptions(family="VAT", n_layers=4, nt=(2, 2), buckling=True, strain=False,
-                                             curvature=False, load_factors=(2.5,), use_design_loads=False,
-                                             panel_order=5, starts=None))
-    assert smeared.evaluate(x)["buckling_min_factor"] != pytest.approx(r["buckling_min_factor"], rel=1e-3)
+    kw = dict(family="VAT", n_layers=4, nt=(2, 2), buckling=True, strain=False, curvature=False,
+              load_factors=(2.5,), use_design_loads=False, panel_order=5, starts=None)
+    stacked = SizingProblem(d, SizingOptions(stacking="repeat-1", **kw))
+    smeared = SizingProblem(d, SizingOptions(**kw))
+    x = smeared.initial_x()
+    assert smeared.evaluate(x)["buckling_min_factor"] != pytest.approx(stacked.evaluate(x)["buckling_min_factor"],
+                                                                       rel=1e-3)
 
 
 def test_design_file_panels_option_and_results_say_which():
