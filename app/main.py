@@ -47,6 +47,9 @@ app = Dash(
     suppress_callback_exceptions=True,  # page callbacks refer to ids of other pages
 )
 server = app.server
+# an oversized request is refused (413) before its body is read; a design file is at most
+# 1 MB (app.designs.files.MAX_JSON_BYTES), base64 in the upload adds a third
+server.config["MAX_CONTENT_LENGTH"] = settings.max_request_bytes
 
 from app.pages import design, home, optimise, panel, trades, verify  # noqa: E402,F401  (register the pages)
 

@@ -8,6 +8,9 @@ STEERWING_CACHE_DIR    folder of the result cache and of the        ``$XDG_CACHE
 STEERWING_HOST         interface ``python -m app`` binds            ``127.0.0.1``
 STEERWING_PORT         port ``python -m app`` listens on            ``8050``
 STEERWING_DEBUG        Dash debug mode (1/true/yes/on)              off
+STEERWING_MAX_REQUEST  largest request body the server reads         ``4194304`` (4 MiB)
+                       (bytes; larger ones are refused with 413
+                       before they are read)
 =====================  ===========================================  =================
 
 Settings are read when :func:`load` is called (``app.main`` calls it once at import),
@@ -60,6 +63,7 @@ class Settings:
     host: str = "127.0.0.1"
     port: int = 8050
     debug: bool = False
+    max_request_bytes: int = 4 * 2**20
 
     @property
     def results_dir(self) -> Path:
@@ -81,4 +85,18 @@ def load() -> Settings:
         host=os.environ.get("STEERWING_HOST", "").strip() or "127.0.0.1",
         port=_port("STEERWING_PORT", 8050),
         debug=_flag("STEERWING_DEBUG", False),
+        max_request_bytes=_bytes("STEERWING_MAX_REQUEST", 4 * 2**20),
     )
+
+
+def _bytes(name: str, default: int) -> int:
+    raw = os.environ.get(name)
+    if raw is None or not raw.strip():
+        return default
+    try:
+        n = int(raw)
+    except ValueError:
+        raise ValueError(f"{name}={raw!r}: expected a whole number of bytes") from None
+    if not 2**16 <= n <= 2**31:
+        raise ValueError(f"{name}={raw!r}: between 65536 and 2147483648 bytes")
+    return n

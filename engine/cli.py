@@ -15,6 +15,7 @@ import argparse
 import dataclasses
 import json
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -301,6 +302,14 @@ def _fail(msg: str) -> int:
     return EXIT_ERROR
 
 
+def _design_folder(args) -> None:
+    """Airfoil files named in a design file are read from that file's folder (unless
+    STEERWING_DATA_DIR says otherwise), never from anywhere else."""
+    design = getattr(args, "design", None)
+    if design and not os.environ.get("STEERWING_DATA_DIR"):
+        os.environ["STEERWING_DATA_DIR"] = str(Path(design).resolve().parent)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status (0 success, 2 any error)."""
     try:
@@ -309,7 +318,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _fail(str(e))
     except SystemExit as e:  # --help
         return e.code if isinstance(e.code, int) else EXIT_OK
+    previous = os.environ.get("STEERWING_DATA_DIR")
     try:
+        _design_folder(args)
         return _COMMANDS[args.command](args)
     except design_files.SpecError as e:
         return _fail(str(e))
@@ -327,3 +338,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _fail("interrupted")
     except Exception as e:  # noqa: BLE001 - never a traceback
         return _fail(f"internal: {type(e).__name__}: {e}")
+    finally:
+        if previous is None:
+            os.environ.pop("STEERWING_DATA_DIR", None)
+        else:
+            os.environ["STEERWING_DATA_DIR"] = previous

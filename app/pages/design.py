@@ -373,6 +373,14 @@ def load_design(preset, contents, filename):
                 return dict(values=unchanged, template=no_update, message=no_update,
                             message_hidden=no_update, message_class=no_update, preset=no_update,
                             contents=no_update)
+            if not isinstance(preset, str) or preset not in presets.wing_presets():
+                # only what the dropdown offered: never a path, a file's name or its kind
+                return dict(values=unchanged, template=no_update,
+                            message=[html.Strong("No such wing preset. "),
+                                     html.Span(f"Choose one of {', '.join(presets.wing_presets())}."),
+                                     html.Span(" The current design is unchanged.", className="alert-note")],
+                            message_hidden=False, message_class="alert load-alert", preset=no_update,
+                            contents=no_update)
             import engine.design.presets
 
             design = engine.design.presets.load_design(preset)

@@ -33,6 +33,7 @@ Design-file form (:func:`airfoil_from_spec` / ``Airfoil.to_spec()``)::
 from __future__ import annotations
 
 import math
+import os
 import re
 from abc import ABC, abstractmethod
 from functools import cached_property
@@ -567,6 +568,33 @@ def blend(a: Airfoil, b: Airfoil, f: float) -> Airfoil:
 
 # -- design-file form -----------------------------------------------------------
 
+MAX_AIRFOIL_FILE_BYTES = 1_000_000
+
+
+def airfoil_root(base_dir=None) -> Path:
+    """The folder airfoil files are read from: `base_dir` (the design file's folder), else
+    STEERWING_DATA_DIR, else the working directory."""
+    if base_dir is not None:
+        return Path(base_dir).resolve()
+    return Path(os.environ.get("STEERWING_DATA_DIR") or os.getcwd()).resolve()
+
+
+def _airfoil_file(name, base_dir) -> Path:
+    """The regular file `name` inside the airfoil folder (`airfoil_root`), at most
+    MAX_AIRFOIL_FILE_BYTES; ValueError naming the path otherwise (never its contents)."""
+    if not isinstance(name, str) or not name.strip():
+        raise ValueError(f"airfoil: 'file' must be a path to a Selig .dat file, got {name!r}")
+    root = airfoil_root(base_dir)
+    p = (root / name).resolve()
+    if p != root and root not in p.parents:
+        raise ValueError(f"airfoil: file {name!r} is outside the airfoil folder {str(root)!r} "
+                         "(files are read from the design file's folder or STEERWING_DATA_DIR)")
+    if not p.is_file():
+        raise ValueError(f"airfoil: file {name!r} not found (or not a regular file) in {str(root)!r}")
+    if p.stat().st_size > MAX_AIRFOIL_FILE_BYTES:
+        raise ValueError(f"airfoil: file {name!r} is larger than {MAX_AIRFOIL_FILE_BYTES} bytes")
+    return p
+
 _NACA_RE = re.compile(r"^\s*NACA[\s_-]*(\d{4})\s*$", re.IGNORECASE)
 _SPEC_KEYS = {"naca", "closed_te", "file", "coordinates", "name", "box", "tc", "interp"}
 
@@ -606,12 +634,15 @@ def airfoil_from_spec(obj, base_dir=None) -> Airfoil:
             code = _NACA_RE.match(code).group(1)
         base: Airfoil = NACA4(code, closed_te=bool(obj.get("closed_te", False)))
     elif kind == "file":
-        p = Path(obj["file"])
-        if not p.is_absolute() and base_dir is not None:
-            p = Path(base_dir) / p
-        if not p.exists():
-            raise ValueError(f"airfoil: file {str(p)!r} not found")
-        base = Selig.from_file(p, name=obj.get("name"), interp=obj.get("interp", "pchip"))
+        p = _airfoil_file(obj["file"], base_dir)
+        try:
+            base = Selig.from_file(p, name=obj.get("name"), interp=obj.get("interp", "pchip"))
+        except UnicodeDecodeError:
+            raise ValueError(f"airfoil: file {str(obj['file'])!r} is not a text file") from None
+        except ValueError as exc:          # say where, never what the file holds
+            where = re.search(r"line \d+", str(exc))
+            raise ValueError(f"airfoil: file {str(obj['file'])!r} is not a Selig .dat airfoil"
+                             + (f" ({where.group(0)})" if where else "")) from None
         base.source = str(obj["file"])
     elif kind == "coordinates":
         base = Selig(obj["coordinates"], name=obj.get("name", ""), interp=obj.get("interp", "pchip"))

@@ -172,3 +172,26 @@ def test_run_real_engine(tmp_path, capsys):
     assert cli.main(["run", str(write(tmp_path, DESIGN))]) == 0, capsys.readouterr().err
     out = json.loads(capsys.readouterr().out)
     assert isinstance(out, dict) and out
+
+
+def test_airfoil_files_come_from_the_design_files_folder(tmp_path):
+    """A design's airfoil file is read next to the design file; a path out of that folder
+    (or a device) is one clear error line that never shows what the file holds."""
+    import shutil
+
+    from engine.design.presets import load_design
+    folder = tmp_path / "job"
+    folder.mkdir()
+    shutil.copy(ROOT / "tests" / "data" / "airfoils" / "naca2412.dat", folder / "root.dat")
+    d = load_design("henson-trapezoidal-plate")
+    d["analyses"] = ["modes"]
+    d["n_modes"] = 2
+    d["planform"]["airfoils"] = {"root": {"file": "root.dat"}, "tip": {"file": "root.dat"}}
+    r = python_m_engine("run", write(folder, d))
+    assert r.returncode == 0, r.stderr
+    for bad in ("/etc/passwd", "../../../../etc/passwd", "/dev/zero"):
+        d["planform"]["airfoils"]["root"] = {"file": bad}
+        r = python_m_engine("run", write(folder, d))
+        assert r.returncode == 2
+        assert_one_error_line(r.stderr, "outside the airfoil folder")
+        assert "root:x" not in r.stderr and "daemon" not in r.stderr

@@ -161,3 +161,21 @@ def test_airfoil_from_spec_forms(tmp_path):
                 {"file": str(tmp_path / "missing.dat")}):
         with pytest.raises(ValueError):
             airfoil_from_spec(bad)
+
+
+def test_airfoil_files_are_read_only_from_the_airfoil_folder(tmp_path, monkeypatch):
+    """Issue 13: a file reference resolves inside the design's folder (or
+    STEERWING_DATA_DIR), regular files only, bounded in size, and no error echoes what a
+    file holds."""
+    (tmp_path / "foils").mkdir()
+    (tmp_path / "foils" / "bad.dat").write_text("root:x:0:0:root:/root:/bin/bash\ndaemon:x:1:1:daemon\n")
+    (tmp_path / "foils" / "big.dat").write_bytes(b"0 0\n" * 300_000)
+    monkeypatch.setenv("STEERWING_DATA_DIR", str(tmp_path / "foils"))
+    for name, says in (("/etc/passwd", "outside the airfoil folder"), ("../../../../etc/passwd", "outside"),
+                       ("/dev/zero", "outside"), ("missing.dat", "not found"),
+                       ("bad.dat", "is not a Selig .dat airfoil"), ("big.dat", "larger than")):
+        with pytest.raises(ValueError) as e:
+            airfoil_from_spec({"file": name})
+        assert says in str(e.value), (name, str(e.value))
+        assert "daemon" not in str(e.value) and "root:x" not in str(e.value)
+    assert isinstance(airfoil_from_spec({"file": "naca2412.dat"}, base_dir=DATA), Selig)

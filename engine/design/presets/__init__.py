@@ -31,12 +31,13 @@ def design_names() -> list[str]:
 
 
 def design_path(name: str) -> Path:
-    """Path of design preset ``name``; KeyError listing the known names if there is none."""
-    path = _HERE / f"{name}.json"
-    if not path.is_file():
-        known = ", ".join(design_names()) or "(none)"
-        raise KeyError(f"unknown design preset {name!r}; known: {known}")
-    return path
+    """Path of design preset ``name``, one of `design_names()` (a name, never a path);
+    KeyError listing the known names otherwise."""
+    known = design_names()
+    if not isinstance(name, str) or name not in known:
+        shown = repr(name)[:40] if isinstance(name, str) and "/" not in name and "\\" not in name else "that name"
+        raise KeyError(f"unknown design preset {shown}; known: {', '.join(known) or '(none)'}")
+    return _HERE / f"{name}.json"
 
 
 def load_design(name: str) -> dict:

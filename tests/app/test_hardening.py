@@ -1,0 +1,50 @@
+"""Hostile requests (issue 13, the app findings fixed so far): a preset that is not one
+the page offered never reaches the file system, and an oversized request is refused
+before it is read.  Each test failed before its fix."""
+from contextvars import copy_context
+
+import pytest
+from dash import no_update
+from dash._callback_context import context_value
+from dash._utils import AttributeDict
+
+from engine.design.presets import design_names, load_design
+
+
+def _as_preset_trigger(fn, *args):
+    def run():
+        context_value.set(AttributeDict(triggered_inputs=[{"prop_id": "design-preset.value"}]))
+        return fn(*args)
+    return copy_context().run(run)
+
+
+@pytest.mark.parametrize("name", ["../../../../etc/passwd", "/etc/passwd", "../presets/business-jet",
+                                  "..\\\\presets\\\\business-jet", "trades/henson-table-6-3", 7, ["business-jet"]])
+def test_a_preset_is_a_name_from_the_list_never_a_path(name):
+    with pytest.raises(KeyError) as e:
+        load_design(name)
+    assert "known: " + ", ".join(design_names()) in str(e.value)
+    assert "passwd" not in str(e.value) and "/" not in str(e.value).split("known:")[0]
+
+
+@pytest.mark.parametrize("name", ["../../../../etc/passwd", "/work/main/engine/design/presets/business-jet",
+                                  "henson-trapezoidal-plate.json", 3.5])
+def test_design_page_refuses_presets_it_did_not_offer(dash_app, name):
+    import app.pages.design as page
+    out = _as_preset_trigger(page.load_design, name, None, None)
+    assert out["message_hidden"] is False and "alert" in out["message_class"]
+    text = " ".join(str(getattr(c, "children", c)) for c in out["message"])
+    assert text.startswith("No such wing preset.") and "passwd" not in text and "kind" not in text
+    assert all(v is no_update for v in out["values"].values())      # the current design is kept
+    assert out["template"] is no_update and out["preset"] is no_update
+
+
+def test_oversized_request_is_refused_before_it_is_read(dash_app):
+    limit = dash_app.server.config["MAX_CONTENT_LENGTH"]
+    assert limit == 4 * 2**20
+    client = dash_app.server.test_client()
+    r = client.post("/_dash-update-component", data=b"x" * (limit + 1),
+                    headers={"Content-Type": "application/json"})
+    assert r.status_code == 413
+    ok = client.post("/_dash-update-component", data=b"{}", headers={"Content-Type": "application/json"})
+    assert ok.status_code != 413
