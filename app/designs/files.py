@@ -23,6 +23,7 @@ import zlib
 from typing import Any, Mapping
 
 import engine.design
+import engine.design.files
 from app.designs.builder import build_design
 from app.designs.fields import DesignFileError, FormError
 from app.designs.form_values import values_from_design
@@ -101,9 +102,11 @@ def decode_design(token: Any) -> dict:
         raise DesignFileError("the link's design is damaged (not a compressed design; was the "
                               "link cut short?)") from None
     try:
-        design = json.loads(text.decode("utf-8"))
+        design = engine.design.files.parse_json(text.decode("utf-8"), "the link's design")
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise DesignFileError(f"the link's design is not valid JSON: {exc}") from None
+    except SpecError as exc:
+        raise DesignFileError(f"the link's design: {exc}") from None
     if not isinstance(design, dict):
         raise DesignFileError("the link's design is not a JSON object")
     return design
@@ -133,10 +136,12 @@ def read_design_file(contents: Any, filename: str | None = None) -> dict:
     except UnicodeDecodeError:
         raise DesignFileError(f"{label}: not a text file (a design file is UTF-8 JSON)") from None
     try:
-        design = json.loads(text)
+        design = engine.design.files.parse_json(text, label)
     except json.JSONDecodeError as exc:
         raise DesignFileError(f"{label} is not valid JSON: {exc.msg} at line {exc.lineno}, "
                               f"column {exc.colno}") from None
+    except SpecError as exc:
+        raise DesignFileError(str(exc)) from None
     if not isinstance(design, dict):
         raise DesignFileError(f"{label}: a design file is a JSON object, got "
                               f"{type(design).__name__}")

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import re
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
@@ -63,6 +64,65 @@ def design_hash(design_or_dict) -> str:
     return hashlib.sha256(canonical_json(design_or_dict).encode("utf-8")).hexdigest()
 
 
+MAX_JSON_DEPTH = 64          # nesting of a design file's objects and lists (a wing needs about 8)
+MAX_INT_DIGITS = 30          # digits of an integer literal
+_STRINGS = re.compile(r'"(?:\\.|[^"\\])*"')
+
+
+class _NonFinite:
+    def __init__(self, literal: str):
+        self.literal = literal
+
+
+def _nonfinite_path(v, path: str = "") -> str | None:
+    """The path of the first NaN / Infinity literal in a parsed tree, or None."""
+    if isinstance(v, _NonFinite):
+        return path or "design"
+    if isinstance(v, dict):
+        for k, x in v.items():
+            found = _nonfinite_path(x, f"{path}.{k}" if path else str(k))
+            if found:
+                return found
+    elif isinstance(v, list):
+        for i, x in enumerate(v):
+            found = _nonfinite_path(x, f"{path}[{i}]")
+            if found:
+                return found
+    return None
+
+
+def _int_literal(text: str) -> int:
+    if len(text.lstrip("-")) > MAX_INT_DIGITS:
+        raise ValueError(f"an integer literal of {len(text.lstrip('-'))} digits (at most {MAX_INT_DIGITS})")
+    return int(text)
+
+
+def parse_json(text: str, source: str = "design"):
+    """JSON text -> Python, bounded: nesting at most MAX_JSON_DEPTH, integer literals of at
+    most MAX_INT_DIGITS digits, no NaN / Infinity literals (SpecError naming the key).
+    json.JSONDecodeError for malformed text."""
+    brackets = re.sub(r"[^\[\]{}]", "", _STRINGS.sub("", text))
+    depth = 0
+    for ch in brackets:
+        if ch in "[{":
+            depth += 1
+            if depth > MAX_JSON_DEPTH:
+                raise SpecError(source, f"nesting deeper than {MAX_JSON_DEPTH}",
+                                f"JSON nested at most {MAX_JSON_DEPTH} levels deep")
+        elif ch in "]}":
+            depth -= 1
+    try:
+        out = json.loads(text, parse_constant=_NonFinite, parse_int=_int_literal)
+    except json.JSONDecodeError:
+        raise
+    except ValueError as exc:
+        raise SpecError(source, "a number", f"numbers of ordinary size ({exc})") from None
+    bad = _nonfinite_path(out)
+    if bad:
+        raise SpecError(bad, "NaN or Infinity", "a finite number (JSON has no NaN or Infinity)")
+    return out
+
+
 def read_json(path) -> dict:
     """Parse a JSON file; invalid JSON -> SpecError with path ``FILE:LINE:COL``.
 
@@ -76,7 +136,7 @@ def read_json(path) -> dict:
         raise SpecError(str(path), raw[max(e.start - 10, 0):e.end + 10],
                         f"a UTF-8 text file (undecodable byte at offset {e.start})") from None
     try:
-        return json.loads(text)
+        return parse_json(text, str(path))
     except json.JSONDecodeError as e:
         lines = text.splitlines()
         snippet = lines[e.lineno - 1].strip()[:80] if 0 < e.lineno <= len(lines) else ""

@@ -48,3 +48,19 @@ def test_oversized_request_is_refused_before_it_is_read(dash_app):
     assert r.status_code == 413
     ok = client.post("/_dash-update-component", data=b"{}", headers={"Content-Type": "application/json"})
     assert ok.status_code != 413
+
+
+def test_uploads_and_links_with_deep_nesting_or_nan_are_clear_errors():
+    import base64
+    import zlib
+
+    from app.designs.fields import DesignFileError
+    from app.designs.files import decode_design, read_design_file
+    deep = '{"kind": "wing", "x": ' + "[" * 20_000 + "]" * 20_000 + "}"
+    with pytest.raises(DesignFileError, match="nested at most"):
+        read_design_file(deep, "deep.json")
+    with pytest.raises(DesignFileError, match="finite number"):
+        read_design_file('{"name": "x", "order": NaN}', "nan.json")
+    token = base64.urlsafe_b64encode(zlib.compress(deep.encode())).decode().rstrip("=")
+    with pytest.raises(DesignFileError, match="nested at most"):
+        decode_design(token)
