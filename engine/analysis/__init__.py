@@ -2,10 +2,15 @@
 
 `run(design)` dispatches on the design's kind: `engine.analysis.plate` (buckling, modes,
 static) or `engine.analysis.wing` (weight, modes, static, aero, aeroelastic, margins),
-inside a BLAS thread limit, and stamps the results with the design hash and the engine
-version.
+inside a BLAS thread limit, checks that every number of the results is finite (a NaN or
+inf is a clear error naming it, never a result), and stamps the results with the design
+hash and the engine version.
 """
 from __future__ import annotations
+
+import math
+
+import numpy as np
 
 from ..design import SpecError, design_hash, from_dict, kinds
 from ..threads import limited
@@ -30,6 +35,31 @@ def run(design: dict) -> dict:
             out = analyze_wing(d)
     else:  # pragma: no cover - the reader rejects unknown kinds
         raise SpecError("kind", d.kind, f"known kinds: {', '.join(kinds())}")
+    bad = nonfinite_path(out)
+    if bad is not None:
+        raise SpecError(f"results.{bad}", "NaN or inf",
+                        "a finite result: the analysis of this design is out of the solver's range "
+                        "(loads, stiffnesses or dimensions of extreme magnitude, or a near-mechanism); "
+                        "bring the inputs to physical values")
     out["hash"] = design_hash(d)
     out["engine_version"] = __version__
     return out
+
+
+def nonfinite_path(v, path: str = "") -> str | None:
+    """The path of the first NaN or infinite number in a results tree, or None."""
+    if isinstance(v, float):
+        return None if math.isfinite(v) else (path or "result")
+    if isinstance(v, dict):
+        for k, x in v.items():
+            found = nonfinite_path(x, f"{path}.{k}" if path else str(k))
+            if found is not None:
+                return found
+    elif isinstance(v, (list, tuple)):
+        for i, x in enumerate(v):
+            found = nonfinite_path(x, f"{path}[{i}]")
+            if found is not None:
+                return found
+    elif isinstance(v, np.ndarray) and v.dtype.kind == "f" and not np.all(np.isfinite(v)):
+        return path
+    return None

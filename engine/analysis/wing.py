@@ -101,16 +101,24 @@ def margins(model: WingModel, pf, design: WingDesign, Q: np.ndarray, names: list
             for n, sh in zip(sizes, shapes):
                 parts.append(np.minimum(ms[k:k + n], 99.0).reshape(sh).tolist())
                 k += n
-            layers.append({"name": d["name"], "surface": d["surface"], "min_margin": float(ms.min()), "grid": parts})
-        case = {"name": name, "strain": {"layers": layers, "min_margin": float(min(ly["min_margin"] for ly in layers))
-                                         if layers else None}}
+            unstrained = bool(ms.min() >= 1e6)
+            layers.append({"name": d["name"], "surface": d["surface"],
+                           "min_margin": None if unstrained else float(ms.min()), "grid": parts,
+                           **({"note": "no strain in this layer under this case"} if unstrained else {})})
+        strained = [ly["min_margin"] for ly in layers if ly["min_margin"] is not None]
+        case = {"name": name, "strain": {"layers": layers, "min_margin": float(min(strained)) if strained else None}}
+        if layers and not strained:
+            case["strain"]["note"] = "no strain anywhere under this case (an unloaded case has no margin)"
         if pset is not None:
             lam = pset.buckling(D, S, N[c])[:, 0]
-            case["buckling"] = {"min_margin": float(np.min(lam) - 1.0), "panels": [
+            finite = lam[np.isfinite(lam)]
+            case["buckling"] = {"min_margin": float(finite.min() - 1.0) if len(finite) else None, "panels": [
                 {"surface": p.surface, "i": p.i, "j": p.j, "corners": p.corners.tolist(),
                  "factor": float(f) if np.isfinite(f) else None,
                  "margin": float(f - 1.0) if np.isfinite(f) else None,
                  "N": N[c, k].tolist()} for k, (p, f) in enumerate(zip(pset.panels, lam))]}
+            if not len(finite):
+                case["buckling"]["note"] = "no panel is in compression or shear under this case: nothing to buckle"
         cases.append(case)
     return {"allowables": {k: getattr(allow, k) for k in ("e1t", "e1c", "e2t", "e2c", "g12", "knockdown")},
             "cases": cases, "units": {"margin": "- (allowable / actual - 1)", "N": "lbf/in"},

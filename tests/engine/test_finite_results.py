@@ -1,0 +1,42 @@
+"""Finite results or an error (issue 13): a NaN or inf never leaves engine.run as a
+result, and an unloaded case reports its margins as null with a reason, never inf.
+Reproductions from the issue: a plate point load of 1e308 lbf gave max_deflection null
+with exit 0; a load case with no loads gave min_margin inf."""
+import math
+
+import pytest
+
+import engine
+from engine import design as D
+from engine.analysis import nonfinite_path
+from engine.design.presets import load_design
+
+PLATE = {"kind": "plate", "name": "p", "corners": [[-5, -5], [5, -5], [5, 5], [-5, 5]],
+         "material": {"E1": 1e7, "E2": 1e7, "G12": 4e6, "nu12": 0.3, "G13": 4e6, "G23": 4e6, "density": 0.1},
+         "plies": [{"thickness": 0.1, "angle": 0}], "analyses": ["static"]}
+
+
+def test_a_nonfinite_result_is_an_error_naming_it():
+    d = dict(PLATE, loads={"point_loads": [{"x": 0, "y": 0, "fz": 1e308}]})
+    with pytest.raises(D.SpecError, match=r"^results\.static\.max_deflection\.value: .*finite result"):
+        engine.run(d)
+    ok = engine.run(dict(PLATE, loads={"point_loads": [{"x": 0, "y": 0, "fz": 10.0}]}))
+    assert math.isfinite(ok["static"]["max_deflection"]["value"])
+
+
+def test_the_finder_walks_the_whole_tree():
+    assert nonfinite_path({"a": [1.0, {"b": 2.0}]}) is None
+    assert nonfinite_path({"a": [1.0, {"b": float("nan")}]}) == "a[1].b"
+    assert nonfinite_path({"x": {"y": [0.0, float("-inf")]}}) == "x.y[1]"
+
+
+def test_an_unloaded_case_has_null_margins_with_a_reason():
+    d = load_design("business-jet")
+    d.update(order=5, analyses=["static"], load_cases=[{"name": "nothing"}, {"name": "push", "pressure": 1.0}])
+    r = engine.run(d)
+    nothing, push = r["margins"]["cases"]
+    assert nothing["strain"]["min_margin"] is None and "unloaded" in nothing["strain"]["note"]
+    assert nothing["buckling"]["min_margin"] is None and "nothing to buckle" in nothing["buckling"]["note"]
+    assert all(ly["min_margin"] is None for ly in nothing["strain"]["layers"])
+    assert math.isfinite(push["strain"]["min_margin"]) and math.isfinite(push["buckling"]["min_margin"])
+    assert nonfinite_path(r) is None
