@@ -11,8 +11,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.linalg import LinAlgError
 
+from ..aeroelastic.divergence import DivergenceError
 from ..design import SpecError, design_hash, from_dict, kinds
+from ..structures.ritz.solvers import MechanismError
 from ..threads import limited
 from ..version import __version__
 from .plate import analyze as analyze_plate
@@ -27,14 +30,31 @@ def run(design: dict) -> dict:
     Raises `engine.design.SpecError` (a ValueError) naming the bad field.
     """
     d = from_dict(design)
-    if d.kind == "plate":
-        with limited():
-            out = analyze_plate(d)
-    elif d.kind == "wing":
-        with limited():
-            out = analyze_wing(d)
-    else:  # pragma: no cover - the reader rejects unknown kinds
-        raise SpecError("kind", d.kind, f"known kinds: {', '.join(kinds())}")
+    try:
+        with limited(), np.errstate(all="ignore"):       # non-finite values are checked below
+            if d.kind == "plate":
+                out = analyze_plate(d)
+            elif d.kind == "wing":
+                out = analyze_wing(d)
+            else:  # pragma: no cover - the reader rejects unknown kinds
+                raise SpecError("kind", d.kind, f"known kinds: {', '.join(kinds())}")
+    except SpecError:
+        raise
+    except MechanismError as exc:
+        raise SpecError("structure" if d.kind == "wing" else "bc", "this design",
+                        f"a supported structure without a rigid-body mechanism ({exc}): check the "
+                        "supports, and that every skin, spar and rib has a thickness and stiffness") from None
+    except LinAlgError:
+        raise SpecError("material", "this design", "a solvable model: the stiffness or mass matrix is singular "
+                        "or not positive definite — check the moduli, densities and thicknesses for "
+                        "values of extreme magnitude") from None
+    except DivergenceError as exc:
+        raise SpecError("flight", "q", str(exc)) from None
+    except ValueError as exc:
+        if str(exc).startswith("trim"):
+            raise SpecError("flight.trim", "the required lift", f"a reachable trim: {exc}; lower the load "
+                            "factor or weight, or raise q") from None
+        raise
     bad = nonfinite_path(out)
     if bad is not None:
         raise SpecError(f"results.{bad}", "NaN or inf",

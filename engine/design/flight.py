@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 from ..atmosphere import isa
+from . import limits
 from .fields import SpecError, _integer, _key, _number, _obj
 
 
@@ -106,10 +107,12 @@ def flight_condition(v, path: str = "flight") -> Flight:
     if not 0.0 < relax <= 1.5:
         raise SpecError(_key(path, "coupling.relaxation"), relax, "a relaxation factor 0 < omega <= 1.5")
     ref = {k: _number(d[k], _key(path, k), "in", positive=True) for k in ("S_ref_in2", "c_ref_in", "b_ref_in") if k in d}
+    n_chord = _integer(vl.get("n_chord", 10), _key(path, "vlm.n_chord"), 1, 60)
+    n_span = _integer(vl.get("n_span", 40), _key(path, "vlm.n_span"), 2, 400)
+    limits.check("panels", n_chord * n_span, _key(path, "vlm"))
     return Flight(mach=mach, q_psi=q, density_slug_ft3=rho, speed_ft_s=V, alpha_deg=alpha, load_factor=n,
                   weight_lb=W,
-                  n_chord=_integer(vl.get("n_chord", 10), _key(path, "vlm.n_chord"), 1, 60),
-                  n_span=_integer(vl.get("n_span", 40), _key(path, "vlm.n_span"), 2, 400),
+                  n_chord=n_chord, n_span=n_span,
                   spacing_span=str(vl.get("spacing_span", "cosine")),
                   spacing_chord=str(vl.get("spacing_chord", "uniform")),
                   surface=str(vl.get("surface", "planar")), relaxation=relax, aitken=aitken,

@@ -10,6 +10,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Optional
 
+from . import limits
 from .fields import (
     MISSING,
     Material,
@@ -310,6 +311,7 @@ def _plate_from_dict(d: Mapping) -> PlateDesign:
     if d.get("quad_order") is not None:
         quad_order = _integer(d["quad_order"], "quad_order", order + 1, QUAD_ORDER_MAX)
     probes = _list(d.get("probes", []), "probes", "a list of points [[x, y], ...] (in)")
+    limits.check("probes", len(probes), "probes")
     probes = tuple(_inside(_pair(p, _item("probes", i)), corners, _item("probes", i), p)
                    for i, p in enumerate(probes))
     loads = _loads(d["loads"], corners) if "loads" in d else PlateLoads()

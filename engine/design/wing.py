@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import Mapping, Optional
 
 from ..geometry.planform import Planform
+from . import limits
 from .fields import (
     MISSING,
     Material,
@@ -281,6 +282,8 @@ def _load_case(v, path: str, i: int) -> LoadCase:
 
 def _planform(v) -> dict:
     """Validate through the geometry package and return its canonical dict."""
+    if isinstance(v, Mapping) and isinstance(v.get("segments"), list):
+        limits.check("segments", len(v["segments"]), "planform.segments")     # before building them
     try:
         return Planform.from_dict(v).to_dict()
     except SpecError:
@@ -299,6 +302,7 @@ def wing_from_dict(d: Mapping) -> WingDesign:
     planform = _planform(d["planform"])
     structure = _structure(d["structure"])
     raw = _list(d.get("load_cases", []), "load_cases", "a list of load cases")
+    limits.check("load_cases", len(raw), "load_cases")
     cases = tuple(_load_case(c, _item("load_cases", i), i) for i, c in enumerate(raw))
     an = _list(d.get("analyses", ["modes", "static"]), "analyses", f"a list from {WING_ANALYSES}")
     for i, a in enumerate(an):
@@ -307,12 +311,16 @@ def wing_from_dict(d: Mapping) -> WingDesign:
     if "static" in an and not cases:
         raise SpecError("load_cases", d.get("load_cases", MISSING), "at least one load case for 'static'")
     order = _integer(d.get("order", 8), "order", 3, 20)
+    nseg = len(planform.get("segments") or [None])
+    limits.check("segments", nseg, "planform.segments")
+    limits.check("dof", 5 * order * order * nseg, "order")
     quad = None if d.get("quad_order") is None else _integer(d["quad_order"], "quad_order", order + 1, 80)
     support = d.get("support", "clamped")
     if support not in SUPPORTS:
         raise SpecError("support", support, f"one of {', '.join(SUPPORTS)}")
-    probes = tuple(_pair(p, _item("probes", i)) for i, p in
-                   enumerate(_list(d.get("probes", []), "probes", "a list of [x, y] points (in)")))
+    raw_probes = _list(d.get("probes", []), "probes", "a list of [x, y] points (in)")
+    limits.check("probes", len(raw_probes), "probes")
+    probes = tuple(_pair(p, _item("probes", i)) for i, p in enumerate(raw_probes))
     flight = d.get("flight")
     if flight is not None:
         flight_condition(flight)  # validates; the dict is kept as written

@@ -177,33 +177,32 @@ class Plate:
         return self.space.field(q, W, qf)
 
     def probe(self, q: np.ndarray, x, y) -> list[dict]:
-        """Deflection, rotations and strains (surfaces and plies, laminate and material axes)."""
+        """Deflection, rotations and strains (surfaces and plies, laminate and material axes).
+        Every field is evaluated once for all points (linear in the number of probes)."""
         qf = self.space.points_xy(x, y)
         eps = self.space.generalized_strains(q, qf)
         e0, k = eps[:, :3], eps[:, 3:6]
-        h = self.laminate.thickness
         z = self.laminate.z
         e_top, e_bot = e0 + (z[-1]) * k, e0 + z[0] * k
         ply_xy, ply_mat = self.laminate.ply_strains(qf.x, qf.y, e0, k)
         th = self.laminate.angles(qf.x, qf.y)
+        w, px, py = (self.space.field(q, f, qf) for f in (W, PX, PY))
+        res = self.membrane_resultants(q, qf)
+        zm = 0.5 * (z[:-1] + z[1:])
         out = []
         for i in range(qf.npts):
             out.append({
                 "x": float(qf.x[i]), "y": float(qf.y[i]),
-                "w": float(self.space.field(q, W, qf)[i]),
-                "phi_x": float(self.space.field(q, PX, qf)[i]),
-                "phi_y": float(self.space.field(q, PY, qf)[i]),
+                "w": float(w[i]), "phi_x": float(px[i]), "phi_y": float(py[i]),
                 "strain_top": dict(zip(("ex", "ey", "gxy"), map(float, e_top[i]))),
                 "strain_bottom": dict(zip(("ex", "ey", "gxy"), map(float, e_bot[i]))),
                 "midplane": dict(zip(STRAIN_NAMES, map(float, eps[i]))),
-                "resultants": dict(zip(("Nx", "Ny", "Nxy"),
-                                       map(float, self.membrane_resultants(q, qf)[i]))),
-                "plies": [{"index": j, "z": float(0.5 * (z[j] + z[j + 1])), "angle": float(th[j, i]),
+                "resultants": dict(zip(("Nx", "Ny", "Nxy"), map(float, res[i]))),
+                "plies": [{"index": j, "z": float(zm[j]), "angle": float(th[j, i]),
                            "laminate": dict(zip(("ex", "ey", "gxy"), map(float, ply_xy[j, i]))),
                            "material": dict(zip(("e11", "e22", "g12"), map(float, ply_mat[j, i])))}
                           for j in range(self.laminate.n_plies)],
             })
-        _ = h
         return out
 
     def max_deflection(self, q: np.ndarray, n: int = 81) -> dict:

@@ -40,3 +40,21 @@ def test_an_unloaded_case_has_null_margins_with_a_reason():
     assert all(ly["min_margin"] is None for ly in nothing["strain"]["layers"])
     assert math.isfinite(push["strain"]["min_margin"]) and math.isfinite(push["buckling"]["min_margin"])
     assert nonfinite_path(r) is None
+
+
+@pytest.mark.parametrize("change, match", [
+    (lambda d: d.update(material=dict(d["material"], density=5e-324), analyses=["modes"]), r"^material: .*solvable model"),
+])
+def test_solver_failures_say_which_input_to_change(change, match):
+    d = dict(PLATE, loads={"pressure": 1.0})
+    change(d)
+    with pytest.raises(D.SpecError, match=match):
+        engine.run(d)
+
+
+def test_an_unreachable_trim_is_a_flight_error():
+    d = load_design("business-jet")
+    d.update(order=5, analyses=["aeroelastic"])
+    d["flight"] = dict(d["flight"], trim={"load_factor": 200.0, "weight_lb": 4.5e6})
+    with pytest.raises(D.SpecError, match=r"^flight\.trim: .*cannot be reached"):
+        engine.run(d)

@@ -1,0 +1,56 @@
+"""Resource limits stated and enforced before the work starts (issue 13's memory and
+hang reproductions): each is a clear error naming the field and the limit, refused in
+milliseconds; the limits can be raised through the environment; probes cost linear time."""
+import time
+
+import numpy as np
+import pytest
+
+import engine
+from engine import design as D
+from engine.design.limits import LIMITS
+from engine.design.presets import load_design
+
+PLATE = {"kind": "plate", "name": "p", "corners": [[-5, -5], [5, -5], [5, 5], [-5, 5]],
+         "material": {"E1": 1e7, "E2": 1e7, "G12": 4e6, "nu12": 0.3, "G13": 4e6, "G23": 4e6, "density": 0.1},
+         "plies": [{"thickness": 0.1, "angle": 0}], "analyses": ["static"], "loads": {"pressure": 1.0}}
+
+
+def refused(design, match):
+    t = time.perf_counter()
+    with pytest.raises(D.SpecError, match=match):
+        D.from_dict(design)
+    assert time.perf_counter() - t < 1.0
+
+
+def test_lattice_segments_dof_load_cases_probes():
+    jet = load_design("business-jet")
+    refused(dict(jet, flight=dict(jet["flight"], vlm={"n_chord": 60, "n_span": 400})),
+            r"^flight\.vlm: got 24000; at most 4000 vortex-lattice panels")
+    segs = [{"span": 8, "root_chord": 60 - i, "tip_chord": 59 - i, "sweep_le_deg": 10,
+             "airfoils": {"root": "NACA0012"}} for i in range(30)]
+    cranked = dict(jet, planform={"segments": segs}, order=20)
+    refused(cranked, r"^planform\.segments: got 30; at most 20 planform segments")
+    refused(dict(cranked, planform={"segments": segs[:5]}), r"^order: got 10000; at most 8000 Ritz degrees")
+    refused(dict(jet, load_cases=[{"name": f"c{i}", "pressure": 1.0} for i in range(2000)]),
+            r"^load_cases: got 2000; at most 200 load cases")
+    refused(dict(PLATE, probes=[[0.0, 0.0]] * 10_001), r"^probes: got 10001; at most 10000")
+
+
+def test_limits_are_configurable(monkeypatch):
+    jet = load_design("business-jet")
+    big = dict(jet, flight=dict(jet["flight"], vlm={"n_chord": 50, "n_span": 100}))
+    refused(big, "STEERWING_MAX_PANELS raises it")
+    monkeypatch.setenv(LIMITS["panels"][1], "6000")
+    assert D.from_dict(big).flight["vlm"]["n_span"] == 100
+
+
+def test_probes_cost_linear_time():
+    rng = np.random.default_rng(0)
+    times = {}
+    for n in (500, 5000):
+        t = time.perf_counter()
+        r = engine.run(dict(PLATE, probes=rng.uniform(-4.9, 4.9, (n, 2)).tolist()))
+        times[n] = time.perf_counter() - t
+        assert len(r["static"]["probes"]) == n
+    assert times[5000] < 5.0                      # was 30 s for 4,000 (every field once per probe)
