@@ -9,9 +9,12 @@ See README.md ("The wing design file") for the full key list and an example.
 """
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from typing import Mapping, Optional
+
+import numpy as np
 
 from ..geometry.planform import Planform
 from . import limits
@@ -280,8 +283,45 @@ def _load_case(v, path: str, i: int) -> LoadCase:
                                     ("x", "y", "p", "area"), ("in", "in", "psi", "in^2")))
 
 
+def _probes_on_planform(probes, planform: dict) -> None:
+    """Every recovery point on the wing: 0 <= y <= semispan and between the leading and
+    trailing edges (a relative tolerance of 1e-9)."""
+    if not probes:
+        return
+    pf = Planform.from_dict(planform)
+    xy = np.array(probes, float)
+    s, tol = pf.semispan, 1e-9
+    y_ok = (xy[:, 1] >= -tol * s) & (xy[:, 1] <= s * (1 + tol))
+    f = np.full(len(xy), np.nan)
+    f[y_ok] = pf.chord_fraction(xy[y_ok, 0], np.clip(xy[y_ok, 1], 0.0, s))
+    bad = np.flatnonzero(~(y_ok & (f >= -tol) & (f <= 1 + tol)))
+    if len(bad):
+        i = int(bad[0])
+        raise SpecError(_item("probes", i), list(probes[i]), f"a point on the wing planform: 0 <= y <= {s:g} in "
+                        "and between the leading and trailing edges at that y")
+
+
+def _nonfinite_in(v, path: str) -> str | None:
+    if isinstance(v, float):
+        return None if math.isfinite(v) else path
+    if isinstance(v, dict):
+        for k, x in v.items():
+            found = _nonfinite_in(x, f"{path}.{k}")
+            if found:
+                return found
+    if isinstance(v, (list, tuple)):
+        for i, x in enumerate(v):
+            found = _nonfinite_in(x, f"{path}[{i}]")
+            if found:
+                return found
+    return None
+
+
 def _planform(v) -> dict:
     """Validate through the geometry package and return its canonical dict."""
+    bad = _nonfinite_in(v, "planform") if isinstance(v, Mapping) else None
+    if bad:                           # e.g. origin [NaN, 0, 0], kept as information only
+        raise SpecError(bad, "NaN or inf", "a finite number")
     if isinstance(v, Mapping) and isinstance(v.get("segments"), list):
         limits.check("segments", len(v["segments"]), "planform.segments")     # before building them
     try:
@@ -321,6 +361,7 @@ def wing_from_dict(d: Mapping) -> WingDesign:
     raw_probes = _list(d.get("probes", []), "probes", "a list of [x, y] points (in)")
     limits.check("probes", len(raw_probes), "probes")
     probes = tuple(_pair(p, _item("probes", i)) for i, p in enumerate(raw_probes))
+    _probes_on_planform(probes, planform)
     flight = d.get("flight")
     if flight is not None:
         flight_condition(flight)  # validates; the dict is kept as written

@@ -58,3 +58,17 @@ def test_an_unreachable_trim_is_a_flight_error():
     d["flight"] = dict(d["flight"], trim={"load_factor": 200.0, "weight_lb": 4.5e6})
     with pytest.raises(D.SpecError, match=r"^flight\.trim: .*cannot be reached"):
         engine.run(d)
+
+
+def test_plausible_inputs_that_crashed_are_clear_errors_or_results():
+    """Issue 13, item 4: a wing probe off the planform, planform.origin NaN (which ran the
+    whole analysis and then failed writing JSON), and a plate point load 1e-6 in outside
+    an edge (inside the reader's tolerance, outside the solver's)."""
+    jet = load_design("business-jet")
+    with pytest.raises(D.SpecError, match=r"^probes\[0\]: .*on the wing planform"):
+        D.from_dict(dict(jet, probes=[[500.0, 20.0]]))
+    with pytest.raises(D.SpecError, match=r"^planform\.origin\[0\]: .*finite"):
+        D.from_dict(dict(jet, planform=dict(jet["planform"], origin=[math.nan, 0.0, 0.0])))
+    edge = dict(PLATE, bc="SSSS", loads={"point_loads": [{"x": 5.000001, "y": 0.0, "fz": 1.0}]})
+    r = engine.run(edge)
+    assert math.isfinite(r["static"]["max_deflection"]["value"])

@@ -16,6 +16,9 @@ _ETA_C = np.array([-1.0, -1.0, 1.0, 1.0])
 EDGES = (("eta", -1.0, +1.0), ("xi", 1.0, +1.0), ("eta", 1.0, -1.0), ("xi", -1.0, -1.0))
 
 
+INSIDE_TOL = 1e-5      # natural coordinates
+
+
 class BilinearMap:
     """The map of one convex quadrilateral, corners (4, 2) in inches, counter-clockwise."""
 
@@ -72,11 +75,13 @@ class BilinearMap:
     def inverse(self, x, y, tol: float = 1e-12, max_iter: int = 30):
         """Natural coordinates of physical points by Newton's method (vectorised).
 
-        Raises ValueError naming the first point outside the quadrilateral.
+        Raises ValueError naming the first point outside the quadrilateral; points within
+        INSIDE_TOL of it in natural coordinates (the design readers accept points up to
+        1e-6 of the panel size outside an edge) are taken on the edge.
         """
         p = np.stack([np.atleast_1d(np.asarray(x, float)), np.atleast_1d(np.asarray(y, float))], -1)
         xi, eta = self.inverse_unchecked(p[:, 0], p[:, 1], tol, max_iter)
-        bad = ~((np.abs(xi) <= 1 + 1e-9) & (np.abs(eta) <= 1 + 1e-9))
+        bad = ~((np.abs(xi) <= 1 + INSIDE_TOL) & (np.abs(eta) <= 1 + INSIDE_TOL))
         if np.any(bad):
             i = int(np.argmax(bad))
             raise ValueError(f"point ({p[i, 0]:g}, {p[i, 1]:g}) in is outside the panel")
