@@ -148,8 +148,10 @@ def number(values: Mapping, key: str) -> float | int:
         raise FormError(f"{where}: not a number: {raw!r}")
     try:
         v = float(raw)
+    except OverflowError:                 # a 400-digit integer
+        raise FormError(f"{where}: {str(raw)[:12]}... is outside {f.lo:g} to {f.hi:g}") from None
     except (TypeError, ValueError):
-        raise FormError(f"{where}: not a number: {raw!r}") from None
+        raise FormError(f"{where}: not a number: {str(raw)[:40]!r}") from None
     if not math.isfinite(v):
         raise FormError(f"{where}: must be finite, got {raw!r}")
     if f.integer:

@@ -123,6 +123,17 @@ def _integer(v, path: str, lo: int, hi: int) -> int:
 def _string(v, path: str, want: str = "a non-empty string") -> str:
     if not isinstance(v, str) or not v.strip():
         raise SpecError(path, v, want)
+    _utf8(v, path)
+    return v
+
+
+def _utf8(v: str, path: str) -> str:
+    """Text that UTF-8 can carry (JSON escapes allow lone surrogates, files and pages don't)."""
+    try:
+        v.encode("utf-8")
+    except UnicodeEncodeError:
+        raise SpecError(path, v.encode("utf-8", "backslashreplace").decode("ascii"),
+                        "text without lone surrogate code points (valid Unicode)") from None
     return v
 
 
@@ -167,6 +178,7 @@ def _material(v, path: str) -> Material:
     name = d.get("name", "")
     if not isinstance(name, str):
         raise SpecError(_key(path, "name"), name, "a string")
+    _utf8(name, _key(path, "name"))
     E1, E2, nu12 = vals["E1"], vals["E2"], vals["nu12"]
     limit = math.sqrt(E1 / E2)
     if not abs(nu12) < limit:

@@ -64,3 +64,19 @@ def test_uploads_and_links_with_deep_nesting_or_nan_are_clear_errors():
     token = base64.urlsafe_b64encode(zlib.compress(deep.encode())).decode().rstrip("=")
     with pytest.raises(DesignFileError, match="nested at most"):
         decode_design(token)
+
+
+def test_a_lone_surrogate_or_a_huge_integer_is_a_form_error_not_a_500():
+    """A design name with a lone surrogate (it broke encode_design, so that design never
+    updated) and a 400-digit integer typed into a numeric field (OverflowError)."""
+    from app.designs import fields, files
+    from engine import design as D
+    from engine.design.presets import load_design
+    jet = load_design("business-jet")
+    with pytest.raises(D.SpecError, match=r"^name: .*lone surrogate"):
+        D.from_dict(dict(jet, name="wing \ud800"))
+    with pytest.raises(fields.DesignFileError, match="lone surrogate"):
+        files.check_design(dict(jet, name="wing \ud800"))
+    with pytest.raises(fields.FormError, match="is outside 60 to 600"):
+        fields.number({"semispan": 10 ** 400}, "semispan")
+    assert files.decode_design(files.encode_design(jet))["name"] == jet["name"]
