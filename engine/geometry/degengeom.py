@@ -247,7 +247,10 @@ def _int(tok: str, lines: _Lines, ln: int, what: str) -> int:
 def _counts(toks, n, lines, ln, what):
     if len(toks) != n + 1:
         raise lines.err(ln, f"'{toks[0]}' line needs {n} count(s) ({what}), got {toks[1:]}")
-    return [_int(t, lines, ln, f"{toks[0]} {what}") for t in toks[1:]]
+    counts = [_int(t, lines, ln, f"{toks[0]} {what}") for t in toks[1:]]
+    if any(c < 0 for c in counts):
+        raise lines.err(ln, f"'{toks[0]}' counts ({what}) must be >= 0, got {counts}")
+    return counts
 
 
 def read_degengeom(path_or_text, source: str | None = None) -> DegenGeomFile:

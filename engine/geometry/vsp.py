@@ -263,5 +263,15 @@ def import_vsp(path, component: str | None = None, **kw) -> dict:
     ``python -m engine import-vsp FILE.csv [--component NAME]``.
     """
     comps = read_degengeom(Path(path))
-    pl = wing_from_degengeom(comps, component, **kw)
+    try:
+        with np.errstate(all="ignore"):          # overflow on absurd coordinates: an error below
+            pl = wing_from_degengeom(comps, component, **kw)
+    except DegenGeomError:
+        raise
+    except (ValueError, IndexError, ArithmeticError) as exc:      # geometry the planform cannot take
+        comp = next((c for c in comps if component is None or c.name == component), None)
+        raise DegenGeomError(comp.line if comp is not None else None,
+                             f"component {comp.name if comp else component!r}: its lifting surface is not a "
+                             f"usable wing planform ({exc}); check the coordinates' scale and orientation",
+                             str(path)) from None
     return {"kind": "wing", "name": pl["source"]["component"], "planform": pl}

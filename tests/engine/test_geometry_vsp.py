@@ -13,6 +13,7 @@ points.  Regenerate with ``python tests/engine/test_geometry_vsp.py``.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -370,3 +371,39 @@ def test_other_blocks_disk_subsurf_hingeline_blank_geoms():
 
 if __name__ == "__main__":
     write_data()
+
+
+def _scaled_rows(text: str, fx, fy=None) -> str:
+    """Every numeric data row with its first (x) value mapped by fx (and y by fy)."""
+    out = []
+    for line in text.splitlines():
+        toks = line.split(",")
+        try:
+            vals = [float(t) for t in toks]
+        except ValueError:
+            out.append(line)
+            continue
+        if len(vals) >= 3:
+            vals[0] = fx(vals[0])
+            if fy is not None:
+                vals[1] = fy(vals[1])
+            out.append(",".join(repr(v) for v in vals))
+        else:
+            out.append(line)
+    return "\n".join(out) + "\n"
+
+
+def test_malformed_geometry_is_one_line_naming_the_line(tmp_path, capsys):
+    """Issue 13, item 5: coordinates scaled by 1e300 (was an IndexError) and a header count
+    of -1 (was "cannot reshape array") are one error line naming the line."""
+    from engine import cli
+    src = (DATA / "wing_after_3_35.csv").read_text()
+    cases = {"scaled": _scaled_rows(src, lambda x: x * 1e300, lambda y: y * 1e300),
+             "negative": src.replace("PLATE,3,11", "PLATE,-1,11", 1)}
+    for name, text in cases.items():
+        f = tmp_path / f"{name}.csv"
+        f.write_text(text)
+        assert cli.main(["import-vsp", str(f)]) == 2, name
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and err.startswith("error: ") and "internal" not in err, (name, err)
+        assert re.search(r"line \d+", err), (name, err)
