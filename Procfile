@@ -1,1 +1,1 @@
-web: gunicorn --workers ${WEB_CONCURRENCY:-3} --threads 2 --timeout 120 --bind 0.0.0.0:${PORT:-8050} app.main:server
+web: gunicorn --workers ${WEB_CONCURRENCY:-3} --threads 2 --timeout 120 --limit-request-line 4094 --limit-request-fields 100 --limit-request-field_size 8190 --bind 0.0.0.0:${PORT:-8050} app.main:server

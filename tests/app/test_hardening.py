@@ -80,3 +80,45 @@ def test_a_lone_surrogate_or_a_huge_integer_is_a_form_error_not_a_500():
     with pytest.raises(fields.FormError, match="is outside 60 to 600"):
         fields.number({"semispan": 10 ** 400}, "semispan")
     assert files.decode_design(files.encode_design(jet))["name"] == jet["name"]
+
+
+def test_gunicorn_from_the_procfile_limits_request_lines(tmp_path):
+    """The Procfile's gunicorn refuses an oversized request line before the app sees it
+    (--limit-request-line) and serves an ordinary request."""
+    import os
+    import shlex
+    import signal
+    import socket
+    import subprocess
+    import sys
+    import time
+    import urllib.error
+    import urllib.request
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    line = (root / "Procfile").read_text().split("web:", 1)[1].strip()
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    args = shlex.split(line.replace("${WEB_CONCURRENCY:-3}", "1").replace("0.0.0.0:${PORT:-8050}", f"127.0.0.1:{port}"))
+    assert args[0] == "gunicorn" and "--limit-request-line" in args
+    args[0] = str(Path(sys.executable).with_name("gunicorn"))
+    env = dict(os.environ, STEERWING_CACHE_DIR=str(tmp_path / "cache"))
+    proc = subprocess.Popen(args, cwd=root, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        url = f"http://127.0.0.1:{port}/"
+        for _ in range(120):
+            try:
+                assert urllib.request.urlopen(url, timeout=5).status == 200
+                break
+            except (urllib.error.URLError, ConnectionError):
+                time.sleep(0.25)
+        else:
+            pytest.fail("gunicorn did not start")
+        with pytest.raises(urllib.error.HTTPError) as e:
+            urllib.request.urlopen(url + "?q=" + "a" * 10_000, timeout=5)
+        assert e.value.code in (400, 414)
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(timeout=20)
