@@ -8,13 +8,12 @@ hash and the engine version.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from scipy.linalg import LinAlgError
 
 from ..aeroelastic.divergence import DivergenceError
 from ..design import SpecError, design_hash, from_dict, kinds
+from ..design.fields import nonfinite_path
 from ..structures.ritz.solvers import MechanismError
 from ..threads import limited
 from ..version import __version__
@@ -64,22 +63,3 @@ def run(design: dict) -> dict:
     out["hash"] = design_hash(d)
     out["engine_version"] = __version__
     return out
-
-
-def nonfinite_path(v, path: str = "") -> str | None:
-    """The path of the first NaN or infinite number in a results tree, or None."""
-    if isinstance(v, float):
-        return None if math.isfinite(v) else (path or "result")
-    if isinstance(v, dict):
-        for k, x in v.items():
-            found = nonfinite_path(x, f"{path}.{k}" if path else str(k))
-            if found is not None:
-                return found
-    elif isinstance(v, (list, tuple)):
-        for i, x in enumerate(v):
-            found = nonfinite_path(x, f"{path}[{i}]")
-            if found is not None:
-                return found
-    elif isinstance(v, np.ndarray) and v.dtype.kind == "f" and not np.all(np.isfinite(v)):
-        return path
-    return None

@@ -209,3 +209,36 @@ def _material_to_dict(m: Material) -> dict:
     return {"E1": _f(m.E1), "E2": _f(m.E2), "G12": _f(m.G12), "nu12": _f(m.nu12),
             "G13": _f(m.G13), "G23": _f(m.G23), "density": _f(m.density), "name": m.name}
 
+
+
+def first_path(v, bad, path: str = "") -> str | None:
+    """The path (``a.b[2].c``) of the first leaf of a JSON-like tree for which `bad(leaf)`
+    holds, or None; dicts and lists/tuples are walked, everything else is a leaf."""
+    if isinstance(v, dict):
+        for k, x in v.items():
+            found = first_path(x, bad, f"{path}.{k}" if path else str(k))
+            if found is not None:
+                return found
+        return None
+    if isinstance(v, (list, tuple)):
+        for i, x in enumerate(v):
+            found = first_path(x, bad, f"{path}[{i}]")
+            if found is not None:
+                return found
+        return None
+    return (path or "value") if bad(v) else None
+
+
+def _nonfinite(v) -> bool:
+    if isinstance(v, float):
+        return not math.isfinite(v)
+    dtype = getattr(v, "dtype", None)              # numpy arrays and scalars
+    if dtype is not None and dtype.kind in "fc":
+        import numpy as np
+        return not bool(np.all(np.isfinite(v)))
+    return False
+
+
+def nonfinite_path(v, path: str = "") -> str | None:
+    """The path of the first NaN or infinite number in a tree, or None."""
+    return first_path(v, _nonfinite, path)

@@ -12,7 +12,7 @@ import re
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
-from .fields import SpecError
+from .fields import SpecError, first_path
 from .plate import PlateDesign, _plate_from_dict, _plate_to_dict
 from .wing import WingDesign, wing_from_dict, wing_to_dict
 
@@ -74,23 +74,6 @@ class _NonFinite:
         self.literal = literal
 
 
-def _nonfinite_path(v, path: str = "") -> str | None:
-    """The path of the first NaN / Infinity literal in a parsed tree, or None."""
-    if isinstance(v, _NonFinite):
-        return path or "design"
-    if isinstance(v, dict):
-        for k, x in v.items():
-            found = _nonfinite_path(x, f"{path}.{k}" if path else str(k))
-            if found:
-                return found
-    elif isinstance(v, list):
-        for i, x in enumerate(v):
-            found = _nonfinite_path(x, f"{path}[{i}]")
-            if found:
-                return found
-    return None
-
-
 def _int_literal(text: str) -> int:
     if len(text.lstrip("-")) > MAX_INT_DIGITS:
         raise ValueError(f"an integer literal of {len(text.lstrip('-'))} digits (at most {MAX_INT_DIGITS})")
@@ -117,7 +100,7 @@ def parse_json(text: str, source: str = "design"):
         raise
     except ValueError as exc:
         raise SpecError(source, "a number", f"numbers of ordinary size ({exc})") from None
-    bad = _nonfinite_path(out)
+    bad = first_path(out, lambda x: isinstance(x, _NonFinite))
     if bad:
         raise SpecError(bad, "NaN or Infinity", "a finite number (JSON has no NaN or Infinity)")
     return out

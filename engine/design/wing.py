@@ -9,7 +9,6 @@ See README.md ("The wing design file") for the full key list and an example.
 """
 from __future__ import annotations
 
-import math
 import re
 from dataclasses import dataclass
 from typing import Mapping, Optional
@@ -34,6 +33,7 @@ from .fields import (
     _pair,
     _string,
     _suggest,
+    nonfinite_path,
 )
 from .flight import flight_condition
 
@@ -301,25 +301,9 @@ def _probes_on_planform(probes, planform: dict) -> None:
                         "and between the leading and trailing edges at that y")
 
 
-def _nonfinite_in(v, path: str) -> str | None:
-    if isinstance(v, float):
-        return None if math.isfinite(v) else path
-    if isinstance(v, dict):
-        for k, x in v.items():
-            found = _nonfinite_in(x, f"{path}.{k}")
-            if found:
-                return found
-    if isinstance(v, (list, tuple)):
-        for i, x in enumerate(v):
-            found = _nonfinite_in(x, f"{path}[{i}]")
-            if found:
-                return found
-    return None
-
-
 def _planform(v) -> dict:
     """Validate through the geometry package and return its canonical dict."""
-    bad = _nonfinite_in(v, "planform") if isinstance(v, Mapping) else None
+    bad = nonfinite_path(dict(v), "planform") if isinstance(v, Mapping) else None
     if bad:                           # e.g. origin [NaN, 0, 0], kept as information only
         raise SpecError(bad, "NaN or inf", "a finite number")
     if isinstance(v, Mapping) and isinstance(v.get("segments"), list):

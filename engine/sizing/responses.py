@@ -28,6 +28,14 @@ from . import constraints as CN
 from .options import TrimError
 
 
+def aero_cases(o) -> list[AeroCase]:
+    """The vortex-lattice load cases of sizing options `o`: trimmed at each load factor,
+    then at each fixed angle of attack (deg)."""
+    kind = o.aero_loads
+    cases = [AeroCase(f"{n:+g} g trimmed ({kind} aero)", load_factor=float(n)) for n in o.load_factors]
+    return cases + [AeroCase(f"alpha {a:g} deg ({kind} aero)", alpha_deg=float(a)) for a in o.alpha_cases]
+
+
 class Responses:
     """Mixin of `SizingProblem`: loads, check points and `evaluate`.  Uses the
     parametrisation, the stiffness operators and the panel buckling mixins."""
@@ -44,8 +52,7 @@ class Responses:
                 F.append(self.cons.reduce_vector(load_vector(self.sub, self.pf, c)))
                 self.case_names.append(c.name)
         kind = o.aero_loads
-        cases = [AeroCase(f"{n:+g} g trimmed ({kind} aero)", load_factor=float(n)) for n in o.load_factors]
-        cases += [AeroCase(f"alpha {a:g} deg ({kind} aero)", alpha_deg=float(a)) for a in o.alpha_cases]
+        cases = aero_cases(o)
         self.aero_cases, self.aero = cases, None
         self.flight_weight = None
         if cases:

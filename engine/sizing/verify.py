@@ -25,13 +25,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..aeroelastic.operators import AeroCase, AeroOperators
+from ..aeroelastic.operators import AeroOperators
 from ..design import files as design_files
 from ..design.flight import flight_condition
 from ..geometry.substructure import Ribs, Spars
 from ..structures.allowables import strain_constraints
 from ..structures.from_design import build_model, load_vector, planform_of
 from ..structures.panels import cached_panel_set, panel_geometries, panel_states, skin_layers_at
+from .responses import aero_cases
 
 VERIFY_GRID = (31, 41)          # chordwise x spanwise points per segment
 BUCKLING_RELEVANT = 2.0         # panels whose factor is below this count for convergence
@@ -59,12 +60,10 @@ def case_displacements(model, pf, design, opts, flight_weight):
         for c in design.load_cases:
             Q.append(model.solve(load_vector(model, pf, c)))
             names.append(c.name)
-    kind = opts.aero_loads
-    cases = [AeroCase(f"{n:+g} g trimmed ({kind} aero)", load_factor=float(n)) for n in opts.load_factors]
-    cases += [AeroCase(f"alpha {a:g} deg ({kind} aero)", alpha_deg=float(a)) for a in opts.alpha_cases]
+    cases = aero_cases(opts)
     if cases:
         ops = AeroOperators(model, pf, flight_condition(design.flight))
-        sol = ops.solve_cases(model.Kr, cases, flight_weight, elastic=(kind == "elastic"))
+        sol = ops.solve_cases(model.Kr, cases, flight_weight, elastic=(opts.aero_loads == "elastic"))
         Q += list(model.constraints.expand(sol["q"]).T)
         names += [c.name for c in cases]
     return np.column_stack(Q), names

@@ -8,7 +8,7 @@ import pytest
 
 import engine
 from engine import design as D
-from engine.analysis import nonfinite_path
+from engine.design.fields import nonfinite_path
 from engine.design.presets import load_design
 
 PLATE = {"kind": "plate", "name": "p", "corners": [[-5, -5], [5, -5], [5, 5], [-5, 5]],
