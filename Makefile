@@ -18,14 +18,17 @@ $(STAMP): pyproject.toml | $(PY)
 
 venv: $(STAMP)
 
-# System packages the test suite needs: headless Chromium + driver (browser tests)
-# and CalculiX (finite-element verification). Installed with apt when missing and
+# System packages the test suite needs: headless Chromium + driver (browser tests),
+# CalculiX (finite-element verification), redis-server (Celery scale-out tests) and
+# PostgreSQL (design-library tests; the fixtures start each server on loopback). Installed with apt when missing and
 # when we are root; otherwise the tests that need them skip with a reason.
 sysdeps:
 	@need=""; \
 	command -v chromium >/dev/null 2>&1 || need="$$need chromium"; \
 	command -v chromedriver >/dev/null 2>&1 || need="$$need chromium-driver"; \
 	command -v ccx >/dev/null 2>&1 || need="$$need calculix-ccx"; \
+	command -v redis-server >/dev/null 2>&1 || need="$$need redis-server"; \
+	{ command -v initdb >/dev/null 2>&1 || ls /usr/lib/postgresql/*/bin/initdb >/dev/null 2>&1; } || need="$$need postgresql"; \
 	if [ -n "$$need" ]; then \
 	  if [ "$$(id -u)" = "0" ] && command -v apt-get >/dev/null 2>&1; then \
 	    echo "installing system packages:$$need"; \
