@@ -11,6 +11,13 @@ STEERWING_DEBUG        Dash debug mode (1/true/yes/on)              off
 STEERWING_MAX_REQUEST  largest request body the server reads         ``4194304`` (4 MiB)
                        (bytes; larger ones are refused with 413
                        before they are read)
+STEERWING_DATA_DIR     folder of the files the app keeps (the       ``$XDG_DATA_HOME/steerwing``
+                       design library's SQLite file)                (``~/.local/share/steerwing``)
+STEERWING_DATABASE_URL SQLAlchemy URL of the design library         ``sqlite:///<data dir>/library.sqlite``
+                       (``postgresql+psycopg://user@host/db``)
+STEERWING_REDIS_URL    Redis URL; when set, background jobs run on   unset (embedded: diskcache
+                       Celery workers and the cache is shared        and local processes)
+                       through Redis (``redis://host:6379/0``)
 =====================  ===========================================  =================
 
 Settings are read when :func:`load` is called (``app.main`` calls it once at import),
@@ -29,6 +36,12 @@ _FALSE = {"", "0", "false", "no", "off"}
 def default_cache_dir() -> Path:
     """The per-user cache folder: ``$XDG_CACHE_HOME/steerwing`` or ``~/.cache/steerwing``."""
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "steerwing"
+
+
+def default_data_dir() -> Path:
+    """The per-user data folder: ``$XDG_DATA_HOME/steerwing`` or ``~/.local/share/steerwing``."""
+    base = os.environ.get("XDG_DATA_HOME") or os.path.join(os.path.expanduser("~"), ".local", "share")
     return Path(base) / "steerwing"
 
 
@@ -70,6 +83,9 @@ class Settings:
     port: int = 8050
     debug: bool = False
     max_request_bytes: int = 4 * 2**20
+    data_dir: Path | None = None
+    database_url: str = ""
+    redis_url: str | None = None
 
     @property
     def results_dir(self) -> Path:
@@ -81,17 +97,30 @@ class Settings:
         """diskcache folder of the background-callback manager."""
         return self.cache_dir / "callbacks"
 
+    @property
+    def jobs_dir(self) -> Path:
+        """folder of the background jobs' records (state, progress, result) per session."""
+        return self.cache_dir / "jobs"
+
 
 def load() -> Settings:
     """Read the settings from the environment (see the module docstring)."""
     raw_dir = os.environ.get("STEERWING_CACHE_DIR", "").strip()
     cache_dir = Path(raw_dir).expanduser() if raw_dir else default_cache_dir()
+    raw_data = os.environ.get("STEERWING_DATA_DIR", "").strip()
+    data_dir = Path(raw_data).expanduser() if raw_data else default_data_dir()
+    database_url = (os.environ.get("STEERWING_DATABASE_URL", "").strip()
+                    or f"sqlite:///{data_dir / 'library.sqlite'}")
+    redis_url = os.environ.get("STEERWING_REDIS_URL", "").strip() or None
     return Settings(
         cache_dir=cache_dir,
         host=os.environ.get("STEERWING_HOST", "").strip() or "127.0.0.1",
         port=_port("STEERWING_PORT", 8050),
         debug=_flag("STEERWING_DEBUG", False),
         max_request_bytes=_bytes("STEERWING_MAX_REQUEST", 4 * 2**20),
+        data_dir=data_dir,
+        database_url=database_url,
+        redis_url=redis_url,
     )
 
 
