@@ -26,3 +26,29 @@ def empty_figure(text: str, height: int = 300) -> go.Figure:
                       xaxis=dict(visible=False), yaxis=dict(visible=False),
                       annotations=[dict(text=text, showarrow=False, font=dict(color="#7b8794"))])
     return fig
+
+
+#: the form controls whose value a browser session keeps (Dash persistence)
+_PERSISTED = ("Input", "Dropdown", "Checklist", "RadioItems", "Slider", "Textarea")
+
+
+def persisted(component, *, skip: tuple[str, ...] = ()):
+    """``component`` with every form control in it (inputs, dropdowns, checklists, radio
+    items, sliders, text areas with a string id, except the ids in ``skip``) keeping what the
+    user entered for the browser session: leave the page, or reload it, and the form comes back
+    as it was left (Dash ``persistence``, kept in the tab's sessionStorage)."""
+    def walk(c):
+        if isinstance(c, (list, tuple)):
+            for x in c:
+                walk(x)
+            return
+        if not hasattr(c, "_type"):
+            return
+        cid = getattr(c, "id", None)
+        if c._type in _PERSISTED and c._namespace == "dash_core_components" and isinstance(cid, str) \
+                and cid not in skip:
+            c.persistence = True
+            c.persistence_type = "session"
+        walk(getattr(c, "children", None))
+    walk(component)
+    return component

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import json
 import logging
+import secrets
 import zlib
 from typing import Any, Callable
 
@@ -141,9 +142,13 @@ def _read_body(limit: int | None) -> Any:
 
 def _dep(item: Any, declared: dict, where: str, with_value: bool) -> None:
     """One input, state or output of the request against its declaration."""
-    if isinstance(declared["id"], dict):      # a pattern-matching dependency: a list of them
-        if not (isinstance(item, list) and all(isinstance(i, dict) and isinstance(i.get("id"), dict)
-                                               for i in item)):
+    did = declared["id"]
+    # a pattern-matching dependency (Dash keeps its id as the JSON string of the dict): a list
+    # of {id: dict, property} for ALL / ALLSMALLER, one such object for MATCH
+    if isinstance(did, dict) or (isinstance(did, str) and did.startswith("{")):
+        one = isinstance(item, dict) and isinstance(item.get("id"), dict)
+        if not (one or (isinstance(item, list) and all(isinstance(i, dict) and isinstance(i.get("id"), dict)
+                                                       for i in item))):
             raise Refused(400, f"{where}: expected the list of a pattern-matching dependency")
         return
     if not isinstance(item, dict):
@@ -234,4 +239,16 @@ def install(dash_app) -> None:
             return flask.Response(f"Bad callback request: {exc}\n", status=exc.status, mimetype="text/plain")
 
     dash_app.server.before_request(gate)
+    dash_app.server.after_request(_session_cookie)
+
+
+def _session_cookie(response):
+    """Give a browser without one its session cookie (a random id, for the length of the
+    browser session): the working design and the background jobs are kept under it."""
+    from .settings import SESSION_COOKIE, valid_session_id
+
+    if not valid_session_id(flask.request.cookies.get(SESSION_COOKIE)) and not any(
+            h.startswith(f"{SESSION_COOKIE}=") for h in response.headers.getlist("Set-Cookie")):
+        response.set_cookie(SESSION_COOKIE, secrets.token_hex(16), httponly=True, samesite="Lax")
+    return response
 
