@@ -116,6 +116,10 @@ def dash_app(app_cache_dir):
         import app.main
 
         app.cache.configure(app_cache_dir / "results")
+        import app.library.store
+
+        # the design library of the tests: a SQLite file beside their caches, not the user's
+        app.library.store.configure(f"sqlite:///{app_cache_dir / 'library.sqlite'}")
         yield app.main.app
     finally:
         if previous is None:
