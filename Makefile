@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 HOST   ?= 127.0.0.1
 PORT   ?= 8050
 
-.PHONY: run test lint bench venv sysdeps clean
+.PHONY: run test lint bench bench-workers venv sysdeps clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -52,6 +52,13 @@ test: $(STAMP) sysdeps lint
 
 bench: $(STAMP)
 	$(PY) -m bench --optimize --fe
+
+# The scale-out benchmark (issue 18): Table 6-3 on one and on two Celery workers and the
+# per-task overhead; starts its own redis-server and workers.  `make bench --workers`
+# cannot be written (make reads --workers as its own option), hence a target of its own;
+# `python -m bench --workers [--broker URL]` is the same.
+bench-workers: $(STAMP)
+	$(PY) -m bench --workers
 
 clean:
 	rm -rf $(VENV) .pytest_cache build *.egg-info

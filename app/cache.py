@@ -17,6 +17,16 @@ Figures built from a result go into the same cache (``cached_figure``), keyed by
 result's design hash, the figure's name and arguments and a tag of the engine and the
 figure code, so moving back to a design already seen (or a second user on it) costs
 a cache read, not a figure build.
+
+Shared cache (``STEERWING_REDIS_URL`` set, README "Running on several machines"): the
+same keys, prefixed ``steerwing:cache:``, in that Redis, so every web worker and Celery
+worker on every machine shares one cache (:class:`RedisStore`).  Values are stored as
+JSON, not pickle, so that nothing another machine wrote is ever unpickled: engine results
+are JSON already, figures are stored as their plotly JSON (numpy arrays as lists) and
+read back as plain dicts, which Dash sends unchanged.  Entries expire after
+:data:`REDIS_EXPIRE_S` without a store (working designs after :data:`SESSION_KEEP_S`);
+bound Redis's memory with ``maxmemory`` and ``maxmemory-policy allkeys-lru``.
+Without the URL, the disk cache above, exactly as before.
 """
 from __future__ import annotations
 
@@ -31,6 +41,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 import diskcache
+import redis
 
 import engine
 import engine.design
@@ -45,26 +56,78 @@ _lock = threading.Lock()
 _directory: Path | None = None
 _cache: diskcache.Cache | None = None
 _cache_pid: int | None = None
+_redis_url: str | None = None
+
+#: key prefix of the shared cache in Redis
+REDIS_PREFIX = "steerwing:cache:"
+#: a shared-cache entry expires this long after it was stored (s): 30 days
+REDIS_EXPIRE_S = 30 * 24 * 3600
+
+
+def _json_default(v: Any):
+    """JSON for what ``json`` cannot write: numpy arrays and scalars (``tolist``), plotly
+    objects (``to_plotly_json``), dates (ISO text)."""
+    for name in ("to_plotly_json", "tolist", "isoformat"):
+        fn = getattr(v, name, None)
+        if callable(fn):
+            return fn()
+    raise TypeError(f"{type(v).__name__} is not JSON: the shared cache stores JSON only")
+
+
+class RedisStore:
+    """The shared cache in Redis: ``get(key, default)`` and ``set(key, value, expire)`` of
+    ``diskcache.Cache``, values as JSON text (non-finite floats as ``NaN`` / ``Infinity``,
+    which Python's json reads back) under :data:`REDIS_PREFIX` + key."""
+
+    def __init__(self, url: str):
+        self.url = url
+        self.client = redis.Redis.from_url(url, socket_timeout=10, socket_connect_timeout=5,
+                                           health_check_interval=30)
+
+    def get(self, key: str, default: Any = None) -> Any:
+        raw = self.client.get(REDIS_PREFIX + key)
+        return default if raw is None else json.loads(raw)
+
+    def set(self, key: str, value: Any, expire: float | None = None) -> bool:
+        text = json.dumps(value, default=_json_default, separators=(",", ":"))
+        return bool(self.client.set(REDIS_PREFIX + key, text, ex=int(expire or REDIS_EXPIRE_S)))
+
+    def delete(self, key: str) -> bool:
+        return bool(self.client.delete(REDIS_PREFIX + key))
+
+    def close(self) -> None:
+        self.client.close()
 
 
 def configure(directory: str | os.PathLike | None = None) -> Path:
-    """Use ``directory`` for the result cache (default: from the settings).
+    """Use ``directory`` for the result cache (default: from the settings), or the shared
+    Redis cache when the settings have a ``redis_url`` (read now: set the variable first).
 
-    Closes a cache opened before.  Returns the folder in use.
+    Closes a cache opened before.  Returns the folder in use (the disk cache's).
     """
-    global _directory, _cache, _cache_pid
+    global _directory, _cache, _cache_pid, _redis_url
     with _lock:
         if _cache is not None:
             _cache.close()
         _cache, _cache_pid = None, None
-        _directory = Path(directory) if directory is not None else _settings.load().results_dir
+        settings = _settings.load()
+        _redis_url = settings.redis_url
+        _directory = Path(directory) if directory is not None else settings.results_dir
         return _directory
 
 
-def get_cache() -> diskcache.Cache:
-    """The result cache, opened on first use (and again in a forked worker process)."""
-    global _cache, _cache_pid, _directory
+def get_cache() -> diskcache.Cache | RedisStore:
+    """The result cache, opened on first use (and again in a forked worker process): the
+    disk cache, or the :class:`RedisStore` when :func:`configure` found a Redis URL."""
+    global _cache, _cache_pid, _directory, _redis_url
     with _lock:
+        if _directory is None:  # not configured: the settings say where
+            settings = _settings.load()
+            _directory, _redis_url = settings.results_dir, settings.redis_url
+        if _redis_url is not None:
+            if _cache is None or _cache_pid != os.getpid():  # a socket is not carried across fork()
+                _cache, _cache_pid = RedisStore(_redis_url), os.getpid()
+            return _cache
         if _cache is None or _cache_pid != os.getpid():
             # A sqlite connection must not be carried across fork(): reopen per process.
             if _directory is None:
@@ -107,7 +170,11 @@ def _through_cache(key: str, compute: Callable[[], Any]) -> tuple[Any, bool]:
     """``(value, from_cache)``: the cached value of ``key``, or ``compute()`` stored."""
     cache = get_cache()
     missing: Any = object()
-    value = cache.get(key, default=missing)
+    try:
+        value = cache.get(key, default=missing)
+    except Exception:  # noqa: BLE001 - an unreachable shared cache is a miss, not a failed page
+        log.exception("could not read %s from the cache", key)
+        value = missing
     if value is not missing:
         return value, True
     value = compute()
@@ -152,15 +219,11 @@ def cached_figure(name: str, design_hash: str, args: tuple, build: Callable[[], 
 
 
 # ------------------------------------------------------------------ the working design
-#: the browser-session cookie naming a session's working design (a random hex id)
-SESSION_COOKIE = "steerwing_session"
+#: the browser-session cookie (:data:`app.settings.SESSION_COOKIE`) names a session's working design
+SESSION_COOKIE = _settings.SESSION_COOKIE
+valid_session_id = _settings.valid_session_id
 #: how long a working design is kept without a visit (s)
 SESSION_KEEP_S = 7 * 24 * 3600
-
-
-def valid_session_id(sid: Any) -> bool:
-    """A cookie value this app wrote: 32 lowercase hex digits (anything else is ignored)."""
-    return isinstance(sid, str) and len(sid) == 32 and all(c in "0123456789abcdef" for c in sid)
 
 
 def keep_working_design(sid: str, design: dict) -> None:
@@ -177,6 +240,10 @@ def working_design(sid: Any) -> dict | None:
     """The working design the browser session ``sid`` left on the Design page, or None."""
     if not valid_session_id(sid):
         return None
-    d = get_cache().get(f"working-design/{sid}")
+    try:
+        d = get_cache().get(f"working-design/{sid}")
+    except Exception:  # noqa: BLE001 - an unreachable shared cache: no restore point
+        log.exception("could not read the working design")
+        return None
     return d if isinstance(d, dict) else None
 

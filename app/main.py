@@ -10,7 +10,9 @@ and callbacks (dash issues #2219, #2683)::
 Settings come from the environment (see :mod:`app.settings`); set them before the
 import.  Engine results are cached on disk in ``<STEERWING_CACHE_DIR>/results``
 (:mod:`app.cache`), background callbacks use a ``DiskcacheManager`` on
-``<STEERWING_CACHE_DIR>/callbacks``.  Every callback request passes :mod:`app.gate`
+``<STEERWING_CACHE_DIR>/callbacks``; with ``STEERWING_REDIS_URL`` set, a ``CeleryManager``
+on :func:`app.celery_app.get` (jobs on ``celery -A app.worker worker`` processes) and the
+cache in Redis.  Every callback request passes :mod:`app.gate`
 first (a malformed or oversized one is refused with a 4xx), and every callback checks
 its values against what its page offered (:mod:`app.validate`).
 """
@@ -33,8 +35,18 @@ settings = _settings.load()
 settings.cache_dir.mkdir(parents=True, exist_ok=True)
 _cache.configure(settings.results_dir)
 
-background_cache = diskcache.Cache(str(settings.callbacks_dir))
-background_callback_manager = DiskcacheManager(background_cache)
+if settings.redis_url:
+    # scale-out (README "Running on several machines"): the background callbacks are Celery
+    # tasks on Redis, run by `celery -A app.worker worker` processes on any machine; Cancel
+    # revokes the task.  The request context (cookies included) travels with the job as
+    # with the DiskcacheManager.
+    from dash import CeleryManager
+
+    from app import celery_app as _celery_app
+    background_callback_manager = CeleryManager(_celery_app.get())
+else:
+    background_cache = diskcache.Cache(str(settings.callbacks_dir))
+    background_callback_manager = DiskcacheManager(background_cache)
 
 # use_pages without a pages folder: Dash does not scan and import the page files
 # itself; this module imports them below, once, after the app exists (which
@@ -57,7 +69,7 @@ server.config["MAX_CONTENT_LENGTH"] = settings.max_request_bytes
 # envelope of one of the app's callbacks, component-typed properties, background checks
 _gate.install(app)
 
-from app.pages import design, home, optimise, panel, trades, verify  # noqa: E402,F401  (register the pages)
+from app.pages import compare, design, home, library, optimise, panel, trades, verify  # noqa: E402,F401  (register the pages)
 
 
 def _nav() -> html.Nav:

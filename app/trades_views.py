@@ -17,6 +17,11 @@ weight chart, the cached matrix run and the export files.
   worker, is computed once per engine version; a matrix with a failed case
   (``error: ...``) is not stored.  :func:`cached` alone is the page's check before a
   job starts: a Run whose matrices are all in the cache is answered in the request;
+  with ``STEERWING_REDIS_URL`` set, the matrix runs on the Celery workers
+  (:func:`engine.cluster.run_matrix`, one task per case, README "Running on several
+  machines") and the tables are kept in the shared Redis cache
+  (:class:`app.cache.RedisStore`, as JSON) under the same key, so that a table that a
+  worker on another machine computed is the web server's hit;
 * :func:`export` — the CSV (UTF-8 with a byte-order mark, the header block above the
   table) or the JSON (with the sized designs) under :func:`engine.sizing.trade.file_stem`.
 """
@@ -38,6 +43,7 @@ import plotly.graph_objects as go
 from dash import dcc
 from dash.dash_table.Format import Format, Scheme
 
+import engine.cluster
 import engine.sizing.trade as T
 from app import cache, settings
 from app.components import empty_figure as _empty_figure
@@ -202,8 +208,18 @@ def _entry(key: str) -> Path:
     return trade_cache_dir() / (hashlib.sha256(key.encode("utf-8")).hexdigest() + ".json")
 
 
+def _shared():
+    """The shared Redis cache (:class:`app.cache.RedisStore`) when the app's cache is one,
+    else None (the JSON files of :func:`trade_cache_dir`)."""
+    store = cache.get_cache()
+    return store if isinstance(store, cache.RedisStore) else None
+
+
 def load(key: str):
     """The value stored under ``key`` (None: none)."""
+    shared = _shared()
+    if shared is not None:
+        return shared.get(key)
     try:
         data = json.loads(_entry(key).read_text(encoding="utf-8"))
     except FileNotFoundError:
@@ -221,7 +237,12 @@ def store(key: str, value) -> None:
     (a new connection beside the inherited one) stayed invisible to the server until
     every process had closed the database, and through the inherited connection (as
     Dash's ``DiskcacheManager`` does) the server's next check still missed them in 2
-    of 6 reruns.  A rename is atomic for every process."""
+    of 6 reruns.  A rename is atomic for every process.  In the shared Redis cache: one
+    ``SET`` of the JSON (atomic too), expiring after :data:`app.cache.REDIS_EXPIRE_S`."""
+    shared = _shared()
+    if shared is not None:
+        shared.set(key, json.loads(json.dumps(value, allow_nan=False, ensure_ascii=False)))
+        return
     folder = trade_cache_dir()
     folder.mkdir(parents=True, exist_ok=True)
     text = json.dumps({"key": key, "value": value}, allow_nan=False, ensure_ascii=False)
@@ -281,16 +302,27 @@ def run_cached(matrix: dict, processes: int, progress=None) -> tuple[list[dict],
     this engine (``info["from_cache"]``), else computed by
     :func:`engine.sizing.trade.run_matrix` (``progress`` after each row) and stored.
     ``info``: ``from_cache``, ``computed`` (UTC, when the rows were computed) and
-    ``seconds`` (the computation's, not the cache read's)."""
+    ``seconds`` (the computation's, not the cache read's).
+
+    With ``STEERWING_REDIS_URL`` set the cases run on the Celery workers of that Redis
+    (:func:`engine.cluster.run_matrix`; ``processes`` does not apply: the workers' count
+    does) and ``info["workers"]`` names the workers that consumed the cases."""
     hit = cached(matrix)
     if hit is not None:
         return hit
     key = cache_key(matrix)
     t0 = time.perf_counter()
-    table = T.run_matrix(matrix, processes=processes, progress=progress)
+    redis_url = settings.load().redis_url
+    ran: dict = {}
+    if redis_url:
+        table = engine.cluster.run_matrix(matrix, redis_url, progress=progress, info=ran)
+    else:
+        table = T.run_matrix(matrix, processes=processes, progress=progress)
     rows = [plain(dict(r)) for r in table]
     info = {"from_cache": False, "computed": (table.meta or {}).get("computed"),
             "seconds": time.perf_counter() - t0}
+    if ran.get("workers"):
+        info["workers"] = ran["workers"]
     if not any(str(r.get("message") or "").startswith("error:") for r in rows):
         try:
             store(key, {"rows": rows, "computed": info["computed"], "seconds": info["seconds"]})

@@ -192,7 +192,14 @@ def main(argv=None):
     ap.add_argument("--optimize", action="store_true", help="also time one sizing optimisation (seconds)")
     ap.add_argument("--fe", action="store_true", help="also time Ritz against CalculiX on the tow-steered wing (a minute)")
     ap.add_argument("--json", metavar="FILE", help="also write the results to FILE")
+    ap.add_argument("--workers", action="store_true",
+                    help="only the scale-out benchmark: the Table 6-3 matrix on one and on two Celery workers "
+                         "and the per-task overhead (starts redis-server and the workers; bench/workers_bench.py)")
+    ap.add_argument("--broker", metavar="URL", default=None,
+                    help="with --workers: use this Redis instead of starting one")
     a = ap.parse_args(argv)
+    if a.workers:
+        return _workers_main(a)
     from engine.threads import limited
     with limited(a.threads):
         try:
@@ -220,6 +227,20 @@ def main(argv=None):
     rows = rows + wing + aero + opt
     out = {"machine": {"python": platform.python_version(), "cpus": os.cpu_count(), "numpy": np.__version__,
                        "blas": blas}, "results": rows}
+    print(json.dumps(out, indent=1))
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(out, fh, indent=1)
+    return 0
+
+
+def _workers_main(a) -> int:
+    from bench.workers_bench import bench_workers
+    rows = bench_workers(a.broker)
+    for r in rows:
+        print("  " + ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in r.items()))
+    out = {"machine": {"python": platform.python_version(), "cpus": os.cpu_count(), "numpy": np.__version__,
+                       "load_average_1min": os.getloadavg()[0]}, "results": rows}
     print(json.dumps(out, indent=1))
     if a.json:
         with open(a.json, "w") as fh:

@@ -4,7 +4,7 @@
     python -m engine validate DESIGN.json
     python -m engine presets [--json]
     python -m engine import-vsp FILE.csv [--component NAME] [--structure PRESET]
-    python -m engine trade MATRIX [--out PREFIX] [--processes N] [--aero-loads rigid|elastic]
+    python -m engine trade MATRIX [--out PREFIX] [--processes N | --broker URL] [--aero-loads rigid|elastic]
     python -m engine verify WING.json [--element-size IN] [--modes N] [--buckling CASE [--factors N]]
 
 JSON design in, JSON results out.  Any failure prints exactly one line on stderr,
@@ -84,6 +84,10 @@ def _parser() -> argparse.ArgumentParser:
     t.add_argument("matrix", metavar="MATRIX", help="matrix file (JSON) or preset name")
     t.add_argument("--out", metavar="PREFIX", default=None, help="output prefix (default: the matrix name)")
     t.add_argument("--processes", metavar="N", type=int, default=None, help="worker processes (default 2)")
+    t.add_argument("--broker", metavar="URL", default=None,
+                   help="run the cases on the Celery workers of this Redis broker (redis://host:6379/0, "
+                        "rediss:// for TLS; one task per case, see README 'Running on several machines') "
+                        "instead of local processes")
     t.add_argument("--aero-loads", choices=("rigid", "elastic"), default=None,
                    help="override the matrix's vortex-lattice loads: rigid (fixed) or elastic (the "
                         "coupled wing solved at every design)")
@@ -278,7 +282,16 @@ def _cmd_trade(args) -> int:
               + (f"{w:.1f} lb" if isinstance(w, float) else "failed")
               + f", {'converged' if row.get('converged') else 'NOT converged'}"
               + f", {row.get('time_s', 0):.1f} s", file=sys.stderr, flush=True)
-    rows = trade.run_matrix(matrix, args.processes, progress)
+    if args.broker is not None:
+        if args.processes is not None:
+            return _fail("--processes and --broker exclude each other (with --broker the workers run the cases)")
+        from engine import cluster
+        try:
+            rows = cluster.run_matrix(matrix, args.broker, progress)
+        except (cluster.ClusterError, cluster.Cancelled) as e:
+            return _fail(str(e))
+    else:
+        rows = trade.run_matrix(matrix, args.processes, progress)
     prefix = args.out or Path(str(args.matrix)).stem
     csv_path, json_path = trade.write_outputs(rows, prefix)
     print(trade.to_csv(rows), end="")
