@@ -131,18 +131,31 @@ def sync_js(f: fields.Field, positions: bool) -> str:
         const inRange = x => typeof x === 'number' && isFinite(x) && x >= {f.lo} && x <= {f.hi};
         {clear}
         if (typed) {{ return {ret_typed}; }}
-        // a burst of slider steps (arrow keys) hands on only its last value, {SLIDER_QUIET_MS} ms
-        // after the last step, so that one solve runs instead of one per step
+        // a burst of slider steps from the keyboard (arrow keys) hands on only its last value,
+        // {SLIDER_QUIET_MS} ms after the last step, so that one solve runs instead of one per step;
+        // a mouse change (one value per release) is handed on at once
+        if (!window._steerwingSliderKeys) {{
+            window._steerwingSliderKeys = true;
+            document.addEventListener('keydown', e => {{
+                if (e.target && e.target.closest && e.target.closest('.design-slider')) {{
+                    window._steerwingSliderKeyAt = performance.now();
+                }}
+            }}, true);
+        }}
         const seqs = window._steerwingSliderSeq = window._steerwingSliderSeq || {{}};
         const seq = (seqs['{f.key}'] || 0) + 1;
         seqs['{f.key}'] = seq;
+        const keyed = performance.now() - (window._steerwingSliderKeyAt || -1e9) < {SLIDER_KEY_MS};
+        if (!keyed) {{ return {ret_slider}; }}
         return new Promise(resolve => setTimeout(
             () => resolve(seqs['{f.key}'] === seq ? {ret_slider} : {none}), {SLIDER_QUIET_MS}));
     }}"""
 
 
-#: the quiet time (ms) after a slider step before its value is handed on (bursts coalesce)
+#: the quiet time (ms) after a keyboard slider step before its value is handed on (bursts coalesce)
 SLIDER_QUIET_MS = 250
+#: a slider change this soon (ms) after a key press on a slider counts as a keyboard step
+SLIDER_KEY_MS = 1000
 
 
 SIZED_TITLE = "Sized skins from the design file / optimiser — thickness controls disabled"
@@ -219,7 +232,7 @@ def _graph_card(graph_id: str, *above, below=None, class_name: str = "") -> html
     png = html.Button("PNG", id=f"{graph_id}-png", n_clicks=0, title="Download as PNG",
                       className="button button-small fig-png")
     return _card(title, *above,
-                 dcc.Graph(id=graph_id, figure=figures.empty_figure("Solving…"),
+                 dcc.Graph(id=graph_id, figure=figures.empty_figure_dict("Solving…"),
                            config=style.graph_config(filename), className=f"design-graph {graph_id}"),
                  *([below] if below is not None else []),
                  class_name=f"figure-card {class_name}".strip(), head_extra=png)

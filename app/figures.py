@@ -11,6 +11,8 @@ Cartesian grid over its bounding box, blank outside the panel.
 """
 from __future__ import annotations
 
+import functools
+import json
 from typing import Sequence
 
 import numpy as np
@@ -47,6 +49,17 @@ def empty_figure(message: str = "No result yet") -> go.Figure:
     fig.add_annotation(text=message, showarrow=False, x=0.5, y=0.5, xref="paper",
                        yref="paper", font=dict(size=13, color=MUTED))
     return _base_layout(fig, None)
+
+
+@functools.lru_cache(maxsize=32)
+def _empty_json(message: str) -> str:
+    return empty_figure(message).to_json()
+
+
+def empty_figure_dict(message: str = "No result yet") -> dict:
+    """:func:`empty_figure` as the dict Dash sends (built once per message: a page with ten
+    placeholders would otherwise spend 0.2 s building the same blank figure)."""
+    return json.loads(_empty_json(message))
 
 
 def panel_outline(corners: Sequence[Sequence[float]]) -> go.Scatter:

@@ -161,11 +161,13 @@ def form_column() -> html.Div:
                                                     MAXITER_MAX, 1)),
               ]),
               html.P("Ritz order 6 is quick; the dissertation uses 8.", className="hint")),
-        html.Div(className="actions", children=[
-            html.Button("Run", id="opt-run", n_clicks=0, className="button button-primary"),
-            html.Button("Cancel", id="opt-cancel", n_clicks=0, disabled=True, className="button"),
+        html.Div(className="run-bar", children=[   # Run, progress and status stay in view
+            html.Div(className="actions", children=[
+                html.Button("Run", id="opt-run", n_clicks=0, className="button button-primary"),
+                html.Button("Cancel", id="opt-cancel", n_clicks=0, disabled=True, className="button"),
+            ]),
+            html.Progress(id="opt-progress", value="0", max=str(MAXITER_DEFAULT),
+                          className="run-progress"),
+            html.Div(id="opt-status", className="verify-status", role="status", children="Ready."),
         ]),
-        html.Progress(id="opt-progress", value="0", max=str(MAXITER_DEFAULT),
-                      className="run-progress"),
-        html.Div(id="opt-status", className="verify-status", role="status", children="Ready."),
     ])

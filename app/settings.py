@@ -18,6 +18,8 @@ STEERWING_DATABASE_URL SQLAlchemy URL of the design library         ``sqlite:///
 STEERWING_REDIS_URL    Redis URL; when set, background jobs run on   unset (embedded: diskcache
                        Celery workers and the cache is shared        and local processes)
                        through Redis (``redis://host:6379/0``)
+STEERWING_VISIBILITY_  seconds before a dead worker's unacknowledged ``300`` (read by
+TIMEOUT                task is redelivered                          :mod:`engine.cluster`)
 =====================  ===========================================  =================
 
 Settings are read when :func:`load` is called (``app.main`` calls it once at import),
@@ -31,6 +33,15 @@ from pathlib import Path
 
 _TRUE = {"1", "true", "yes", "on"}
 _FALSE = {"", "0", "false", "no", "off"}
+
+
+#: the browser-session cookie: a random hex id naming the session's working design and jobs
+SESSION_COOKIE = "steerwing_session"
+
+
+def valid_session_id(sid) -> bool:
+    """A cookie value this app wrote: 32 lowercase hex digits (anything else is ignored)."""
+    return isinstance(sid, str) and len(sid) == 32 and all(c in "0123456789abcdef" for c in sid)
 
 
 def default_cache_dir() -> Path:

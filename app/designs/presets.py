@@ -4,6 +4,8 @@ which of them the page can show (:func:`preset_options`: each passes
 (:data:`DEFAULT_PRESET`, :func:`default_design`)."""
 from __future__ import annotations
 
+import functools
+
 import engine.design.presets
 from app.designs.fields import DesignFileError
 from app.designs.files import check_design
@@ -27,7 +29,13 @@ def wing_presets() -> list[str]:
 
 def preset_options() -> list[tuple[str, str | None]]:
     """``(name, reason)`` of every wing preset: ``reason`` is None when the page can show
-    it, else why not (a preset using a feature the inputs lack, e.g. a cranked planform)."""
+    it, else why not (a preset using a feature the inputs lack, e.g. a cranked planform).
+    The presets are files of the installed engine: checked once per process."""
+    return list(_preset_options())
+
+
+@functools.lru_cache(maxsize=1)
+def _preset_options() -> tuple[tuple[str, str | None], ...]:
     out = []
     for name in wing_presets():
         try:
@@ -35,7 +43,7 @@ def preset_options() -> list[tuple[str, str | None]]:
             out.append((name, None))
         except (DesignFileError, OSError, ValueError) as exc:
             out.append((name, str(exc)))
-    return out
+    return tuple(out)
 
 
 def default_design() -> dict:

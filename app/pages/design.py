@@ -55,7 +55,7 @@ import secrets
 import dash
 from dash import Input, Output, State, callback, clientside_callback, ctx, dcc, html, no_update
 
-from app import design_views, figures, validate
+from app import design_views, figures, library_ui, validate
 from app.cache import (
     SESSION_COOKIE,
     cached_figure,
@@ -129,10 +129,21 @@ def _keep_for_session(design: dict) -> None:
     keep_working_design(sid, design)
 
 
-def _initial(d: str | None, preset: str | None):
+def _initial(d: str | None, preset: str | None, library: str | None = None, version: str | None = None):
     """(values, template, preset shown, message) of the page's first design: the link's, the
-    preset's, the design this browser session left here, or the default."""
+    preset's, the library design's (``?library=<id>&version=<n>``), the design this browser
+    session left here, or the default."""
     message = None
+    if library is not None and d is None and preset is None:
+        design, message = library_ui.library_design(library, version)
+        if design is not None:
+            try:
+                _built, values, template = files.check_design(design)
+                return values, template, None, None
+            except fields.DesignFileError as exc:
+                message = f"The library design could not be opened — {sentence(exc)}"
+        _built, values, template = files.check_design(presets.default_design())
+        return values, template, presets.DEFAULT_PRESET, f"{message} Showing the default design."
     if d is None and preset is None:
         kept = working_design(_session_id())
         if kept is not None:
@@ -158,8 +169,9 @@ def _initial(d: str | None, preset: str | None):
     return values, template, presets.DEFAULT_PRESET, message
 
 
-def layout(d: str | None = None, preset: str | None = None, **_query):
-    values, template, shown_preset, message = _initial(d, preset)
+def layout(d: str | None = None, preset: str | None = None, library: str | None = None,
+           version: str | None = None, **_query):
+    values, template, shown_preset, message = _initial(d, preset, library, version)
     return html.Div(className="page design-page", children=[
         html.Div(className="page-head", children=[
             html.H1("Wing design"),
@@ -176,7 +188,8 @@ def layout(d: str | None = None, preset: str | None = None, **_query):
         dcc.Store(id="design-history", storage_type="session"),
         dcc.Store(id="design-geometry"),
         html.Div(className="design-layout", children=[
-            html.Aside(form(values, template, shown_preset), className="sidebar design-sidebar"),
+            html.Aside([form(values, template, shown_preset), library_ui.save_block("design")],
+                       className="sidebar design-sidebar"),
             html.Main(results(message), className="main"),
         ]),
     ])

@@ -4,12 +4,8 @@ from __future__ import annotations
 import dash
 from dash import dcc, html
 
-PLANNED = [
-    ("Design library", "save designs and results, compare a straight-fibre and a steered design side by "
-                       "side, and print a review report"),
-    ("Scale-out", "long optimisations, trades and CalculiX runs on worker processes (Celery with Redis), "
-                  "the embedded defaults unchanged"),
-]
+#: features that do not exist yet, as (name, what): shown under "Coming next" when there are any
+PLANNED: list[tuple[str, str]] = []
 
 
 def _page_cards():
@@ -44,10 +40,8 @@ def layout(**_query):
         ]),
         html.H2("Pages"),
         html.Div(className="card-grid", children=_page_cards()),
-        html.H2("Coming next"),
-        html.Ul(className="planned", children=[
-            html.Li([html.Strong(name), " — ", text]) for name, text in PLANNED
-        ]),
+        *([html.H2("Coming next"), html.Ul(className="planned", children=[
+            html.Li([html.Strong(name), " — ", text]) for name, text in PLANNED])] if PLANNED else []),
         html.H2("Conventions"),
         html.Ul(className="conventions", children=[
             html.Li("Units: inch, lbf, psi (moduli in psi), weight density lb/in³; "

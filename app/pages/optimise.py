@@ -46,6 +46,7 @@ aerodynamic cases, rows ``opt-aero-row``), ``opt-lift``, ``opt-buckling``.
 """
 from __future__ import annotations
 
+import dataclasses
 import logging
 import time
 
@@ -53,9 +54,10 @@ import dash
 from dash import Input, Output, State, callback, dash_table, dcc, html, no_update
 
 import engine.design.presets
-from app import gate, validate
+from app import gate, jobs, library_ui, validate
 from app.cache import cached_run
 from app.components import card as _card
+from app.components import persisted
 from app.forms import FormError, number, parse_angles, parse_load_factors, whole
 from app.optimise_layout import (
     AERO_LOADS,
@@ -234,9 +236,10 @@ def layout(**_query) -> html.Div:
         dcc.Store(id="opt-design-store", data=None),
         # the last finished run of this browser tab (sessionStorage): shown again on coming back
         dcc.Store(id="opt-last", storage_type="session"),
+        *jobs.components("optimise"),
         dcc.Download(id="opt-design-download"),
         html.Div(className="panel-layout", children=[
-            html.Aside(form_column(), className="sidebar"),
+            html.Aside(persisted(form_column()), className="sidebar"),
             html.Div(className="results main", children=[
                 html.Div(id="opt-error", className="alert", role="alert", hidden=True),
                 html.Div(id="opt-result", className="opt-result",
@@ -251,6 +254,7 @@ def layout(**_query) -> html.Div:
                         "Download sized design (JSON)", id="opt-design-button", n_clicks=0,
                         className="button")),
                 ]),
+                library_ui.save_block("optimise"),
                 _card("Weight vs iteration", dcc.Graph(
                     id="opt-history-fig", figure=empty_figure(), config={"displaylogo": False}),
                     class_name="figure-card"),
@@ -315,23 +319,32 @@ def _check_before_job(n_clicks, preset, family, layers, p0, p45, p90, constraint
     return None
 
 
+#: the outputs of a run, by name (also those a page re-attaching to its job restores)
+RUN_OUTPUTS = dict(
+    result=Output("opt-result", "children"),
+    error=Output("opt-error", "children"),
+    error_hidden=Output("opt-error", "hidden"),
+    actions_hidden=Output("opt-actions", "hidden"),
+    design_hidden=Output("opt-design-actions", "hidden"),
+    design=Output("opt-design-store", "data"),
+    href=Output("opt-apply", "href"),
+    table=Output("opt-history-table", "data"),
+    figure=Output("opt-history-fig", "figure"),
+    store=Output("opt-history-store", "data"),
+    status=Output("opt-status", "children"),
+    bar=Output("opt-progress", "value", allow_duplicate=True),
+    bar_max=Output("opt-progress", "max", allow_duplicate=True),
+    last=Output("opt-last", "data"),
+)
+#: the progress outputs of a run, in order (a started run hides the last error at once)
+RUN_PROGRESS = [Output("opt-progress", "value"), Output("opt-progress", "max"),
+                Output("opt-status", "children"), Output("opt-history-table", "data"),
+                Output("opt-history-fig", "figure"), Output("opt-history-store", "data"),
+                Output("opt-error", "hidden")]
+
+
 @callback(
-    output=dict(
-        result=Output("opt-result", "children"),
-        error=Output("opt-error", "children"),
-        error_hidden=Output("opt-error", "hidden"),
-        actions_hidden=Output("opt-actions", "hidden"),
-        design_hidden=Output("opt-design-actions", "hidden"),
-        design=Output("opt-design-store", "data"),
-        href=Output("opt-apply", "href"),
-        table=Output("opt-history-table", "data"),
-        figure=Output("opt-history-fig", "figure"),
-        store=Output("opt-history-store", "data"),
-        status=Output("opt-status", "children"),
-        bar=Output("opt-progress", "value", allow_duplicate=True),
-        bar_max=Output("opt-progress", "max", allow_duplicate=True),
-        last=Output("opt-last", "data"),
-    ),
+    output=RUN_OUTPUTS,
     inputs=dict(n_clicks=Input("opt-run", "n_clicks")),
     state=dict(preset=State("opt-preset", "value"), family=State("opt-family", "value"),
                layers=State("opt-layers", "value"), p0=State("opt-p0", "value"),
@@ -352,14 +365,12 @@ def _check_before_job(n_clicks, preset, family, layers, p0, p45, p90, constraint
     background=True,
     running=[(Output("opt-run", "disabled"), True, False),
              (Output("opt-cancel", "disabled"), False, True)],
-    progress=[Output("opt-progress", "value"), Output("opt-progress", "max"),
-              Output("opt-status", "children"), Output("opt-history-table", "data"),
-              Output("opt-history-fig", "figure"), Output("opt-history-store", "data"),
-              Output("opt-error", "hidden")],          # a started run hides the last error at once
+    progress=RUN_PROGRESS,
     cancel=[Input("opt-cancel", "n_clicks")],
     prevent_initial_call=True,
 )
 @gate.before_job(_check_before_job)
+@jobs.recorded("optimise")
 def _run(set_progress, n_clicks, preset, family, layers, p0, p45, p90, constraints,
          load_factors, design_loads, nt, order, maxiter, links, **options):
     from engine.sizing import optimize
@@ -402,9 +413,13 @@ def _run(set_progress, n_clicks, preset, family, layers, p0, p45, p90, constrain
     figure = history_figure(rows)
     # a full bar at the end: also an output of the job itself, since a progress update sent
     # as the job ends may never be polled (the bar stayed at 10 % after "Done")
-    set_progress(("1", "1", status, rows, figure, rows, True))
+    # the status says "Done" only with the result itself (the return), so that nothing acts on
+    # a "Done" while the sized design is still on its way
+    set_progress(("1", "1", f"Finishing: {verdict} after {res['iterations']} iterations, drawing the result…",
+                  rows, figure, rows, True))
     label = run_label(preset, design, opts)
-    last = {"res": res, "label": label, "status": status, "href": href}
+    last = {"res": res, "label": label, "status": status, "href": href,
+            "options": jsonable(dataclasses.asdict(opts))}
     return dict(result=_result_children(last), error=None, error_hidden=True, actions_hidden=href is None,
                 design_hidden=False, design=res["design"], href=href or "/design", table=rows, figure=figure,
                 store=rows, status=status, bar="1", bar_max="1", last=last)
@@ -451,9 +466,14 @@ def _restore_last(ts, last, shown):
     except Exception:  # noqa: BLE001 - a damaged or older stored run is not shown
         raise dash.exceptions.PreventUpdate from None
     href = last.get("href") if isinstance(last.get("href"), str) else None
-    status = f"{last.get('status', '')} (the last run of this tab)"
+    status = f"{last.get('status', '')}{jobs.SHOWN_AGAIN}"
     return (children, rows, history_figure(rows), rows, status, res.get("design"), href or "/design",
             href is None, False)
+
+
+# back on the page while a run goes on (or after a reload): its progress, polled to the end
+jobs.restore_callback("optimise", outputs=RUN_OUTPUTS, progress=RUN_PROGRESS, run="opt-run",
+                      cancel="opt-cancel", status="opt-status")
 
 
 def run_label(preset: str, design: dict, opts) -> str:

@@ -29,6 +29,7 @@ from dash import Input, Output, State, callback, dcc, html, no_update
 
 from app import figures, validate
 from app.cache import run_with_info
+from app.components import persisted
 from app.forms import FormError, number, whole
 from app.panel_layout import (
     ANALYSES,
@@ -225,7 +226,7 @@ def layout(**_query):
                  children="The form has changed since the last Run: the results below are of the previous "
                           "form. Press Run to update them."),
         html.Div(className="panel-layout", children=[
-            html.Aside(form_column(DEFAULT_DESIGN), className="sidebar"),
+            html.Aside(persisted(form_column(DEFAULT_DESIGN)), className="sidebar"),
             html.Main(dcc.Loading(results_column(), type="dot", delay_show=400,
                                   overlay_style={"visibility": "visible", "opacity": 0.55}),
                       className="main"),

@@ -55,10 +55,11 @@ from dash import Input, Output, State, callback, dash_table, dcc, html, no_updat
 
 import engine.design.matrix as M
 import engine.sizing.trade as T
-from app import forms, gate, validate
+from app import forms, gate, jobs, validate
 from app import trades_views as V
 from app.components import card as _card
 from app.components import field as _field
+from app.components import persisted
 from app.designs.presets import wing_presets
 from app.forms import FormError, refused, whole
 from app.trades_views import MAX_CASES, ROWS, columns, empty_figure, label, table_rows, weight_figure
@@ -230,12 +231,14 @@ def _form() -> html.Div:
             html.P("Cases: families × layers (× spar counts). Pick “User sweep” above to run it.",
                    className="hint"),
         ])),
-        html.Div(className="actions", children=[
-            html.Button("Run", id="trade-run", n_clicks=0, className="button button-primary"),
-            html.Button("Cancel", id="trade-cancel", n_clicks=0, disabled=True, className="button"),
+        html.Div(className="run-bar", children=[   # Run, progress and status stay in view
+            html.Div(className="actions", children=[
+                html.Button("Run", id="trade-run", n_clicks=0, className="button button-primary"),
+                html.Button("Cancel", id="trade-cancel", n_clicks=0, disabled=True, className="button"),
+            ]),
+            html.Progress(id="trade-progress", value="0", max="1", className="run-progress"),
+            html.Div(id="trade-status", className="verify-status", role="status", children="Ready."),
         ]),
-        html.Progress(id="trade-progress", value="0", max="1", className="run-progress"),
-        html.Div(id="trade-status", className="verify-status", role="status", children="Ready."),
     ])
 
 
@@ -251,9 +254,10 @@ def layout(**_query) -> html.Div:
         ]),
         dcc.Store(id="trade-store", data=[]),
         dcc.Store(id="trade-meta", data=None),
+        *jobs.components("trades"),
         dcc.Download(id="trade-download"),
         html.Div(className="panel-layout", children=[
-            html.Aside(_form(), className="sidebar"),
+            html.Aside(persisted(_form()), className="sidebar"),
             html.Div(className="results main", children=[
                 html.Div(id="trade-error", className="alert", role="alert", hidden=True),
                 _card("Weight per case", dcc.Graph(id="trade-fig", figure=empty_figure(),
@@ -359,18 +363,26 @@ def _finished(rows: list[dict], infos: list[dict], matrices: list[dict], preset,
                        + (f"; {bad} not converged or infeasible (hatched)." if bad else "; all converged."))
 
 
+#: the outputs of a run, by name (also those a page re-attaching to its job restores)
+RUN_OUTPUTS = dict(
+    table=Output("trade-table", "data"),
+    columns=Output("trade-table", "columns"),
+    store=Output("trade-store", "data"),
+    meta=Output("trade-meta", "data"),
+    progress_value=Output("trade-progress", "value"),
+    progress_max=Output("trade-progress", "max"),
+    error=Output("trade-error", "children"),
+    error_hidden=Output("trade-error", "hidden"),
+    status=Output("trade-status", "children"),
+)
+#: the progress outputs of a run, in order
+RUN_PROGRESS = [Output("trade-progress", "value"), Output("trade-progress", "max"),
+                Output("trade-status", "children"), Output("trade-table", "data"),
+                Output("trade-table", "columns"), Output("trade-store", "data")]
+
+
 @callback(
-    output=dict(
-        table=Output("trade-table", "data"),
-        columns=Output("trade-table", "columns"),
-        store=Output("trade-store", "data"),
-        meta=Output("trade-meta", "data"),
-        progress_value=Output("trade-progress", "value"),
-        progress_max=Output("trade-progress", "max"),
-        error=Output("trade-error", "children"),
-        error_hidden=Output("trade-error", "hidden"),
-        status=Output("trade-status", "children"),
-    ),
+    output=RUN_OUTPUTS,
     inputs=dict(n_clicks=Input("trade-run", "n_clicks")),
     state=dict(preset=State("trade-preset", "value"), order=State("trade-order", "value"),
                processes=State("trade-processes", "value"), design=State("trade-design", "value"),
@@ -381,13 +393,12 @@ def _finished(rows: list[dict], infos: list[dict], matrices: list[dict], preset,
     background=True,
     running=[(Output("trade-run", "disabled"), True, False),
              (Output("trade-cancel", "disabled"), False, True)],
-    progress=[Output("trade-progress", "value"), Output("trade-progress", "max"),
-              Output("trade-status", "children"), Output("trade-table", "data"),
-              Output("trade-table", "columns"), Output("trade-store", "data")],
+    progress=RUN_PROGRESS,
     cancel=[Input("trade-cancel", "n_clicks")],
     prevent_initial_call=True,
 )
 @gate.before_job(_check_before_job)
+@jobs.recorded("trades")
 def _run(set_progress, n_clicks, preset, order, processes, design, families, layers, spars,
          constraints, load_factors, nt, aero_loads="rigid"):
     keep = dict(table=no_update, columns=no_update, store=no_update, meta=no_update,
@@ -427,6 +438,12 @@ def _run(set_progress, n_clicks, preset, order, processes, design, families, lay
     except Exception as exc:  # noqa: BLE001
         log.exception("trade matrix failed")
         return {**keep, **_refused(exc)}
+
+
+# back on the page while a run goes on (or after a reload): its progress, polled to the end;
+# a finished run's outputs
+jobs.restore_callback("trades", outputs=RUN_OUTPUTS, progress=RUN_PROGRESS, run="trade-run",
+                      cancel="trade-cancel", status="trade-status")
 
 
 @callback(Output("trade-fig", "figure"), Input("trade-table", "derived_virtual_data"),

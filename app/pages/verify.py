@@ -58,9 +58,10 @@ import time
 import dash
 from dash import Input, Output, State, callback, clientside_callback, dcc, html, no_update
 
-from app import gate, validate
+from app import gate, jobs, validate
 from app.components import card as _card
 from app.components import field as _field
+from app.components import persisted
 from app.designs.files import MAX_JSON_BYTES
 from app.designs.presets import wing_presets
 from app.forms import FormError, number, refused, whole
@@ -295,6 +296,7 @@ def _form(have_ccx: bool, have_buckling: bool) -> html.Div:
         dcc.Store(id="verify-sized-design", storage_type="session"),
         # the tab's last finished comparison (sessionStorage): shown again on coming back
         dcc.Store(id="verify-last", storage_type="session"),
+        *jobs.components("verify"),
         _card("Design to verify",
               dcc.RadioItems(id="verify-source", value=DEFAULT_SOURCE, className="check-col",
                              options=[{"label": f" {lab}", "value": v} for v, (lab, _) in SOURCES.items()]),
@@ -318,14 +320,16 @@ def _form(have_ccx: bool, have_buckling: bool) -> html.Div:
                      className="hint"),
               _buckling_block(have_buckling),
               ccx_note),
-        html.Div(className="actions", children=[
-            html.Button("Run", id="verify-run", n_clicks=0, disabled=not have_ccx,
-                        className="button button-primary"),
-            html.Button("Cancel", id="verify-cancel", n_clicks=0, disabled=True,
-                        className="button"),
+        html.Div(className="run-bar", children=[   # Run and status stay in view
+            html.Div(className="actions", children=[
+                html.Button("Run", id="verify-run", n_clicks=0, disabled=not have_ccx,
+                            className="button button-primary"),
+                html.Button("Cancel", id="verify-cancel", n_clicks=0, disabled=True,
+                            className="button"),
+            ]),
+            html.Div(id="verify-status", className="verify-status", role="status",
+                     children="Ready." if have_ccx else "CalculiX (ccx) not found: Run is disabled."),
         ]),
-        html.Div(id="verify-status", className="verify-status", role="status",
-                 children="Ready." if have_ccx else "CalculiX (ccx) not found: Run is disabled."),
     ])
 
 
@@ -341,7 +345,7 @@ def layout(**_query) -> html.Div:
                 "difference = 100 (f_Ritz − f_FE) / f_FE.")),
         ]),
         html.Div(className="panel-layout", children=[
-            html.Aside(_form(have_ccx, buckling_function() is not None), className="sidebar"),
+            html.Aside(persisted(_form(have_ccx, buckling_function() is not None)), className="sidebar"),
             html.Div(className="results main", children=[
                 html.Div(id="verify-error", className="alert", role="alert", hidden=True),
                 html.Div(id="verify-header", className="verify-header",
@@ -416,20 +420,26 @@ def run_buckling(design: dict, element_size: float, case: str, progress=None) ->
 
 # ---------------------------------------------------------------------- callbacks
 
+#: the outputs of a run, by name (also those a page re-attaching to its job restores)
+RUN_OUTPUTS = dict(
+    table=Output("verify-table-wrap", "children"),
+    header=Output("verify-header", "children"),
+    figure=Output("verify-freq-fig", "figure"),
+    static=Output("verify-static-wrap", "children"),
+    summary=Output("verify-summary", "children"),
+    buckling=Output("verify-buckling-wrap", "children"),
+    buckling_hidden=Output("verify-buckling-card", "hidden"),
+    error=Output("verify-error", "children"),
+    error_hidden=Output("verify-error", "hidden"),
+    status=Output("verify-status", "children"),
+    last=Output("verify-last", "data"),
+)
+#: the progress outputs of a run, in order
+RUN_PROGRESS = [Output("verify-status", "children"), Output("verify-error", "hidden")]
+
+
 @callback(
-    output=dict(
-        table=Output("verify-table-wrap", "children"),
-        header=Output("verify-header", "children"),
-        figure=Output("verify-freq-fig", "figure"),
-        static=Output("verify-static-wrap", "children"),
-        summary=Output("verify-summary", "children"),
-        buckling=Output("verify-buckling-wrap", "children"),
-        buckling_hidden=Output("verify-buckling-card", "hidden"),
-        error=Output("verify-error", "children"),
-        error_hidden=Output("verify-error", "hidden"),
-        status=Output("verify-status", "children"),
-        last=Output("verify-last", "data"),
-    ),
+    output=RUN_OUTPUTS,
     inputs=dict(n_clicks=Input("verify-run", "n_clicks")),
     state=dict(preset=State("verify-preset", "value"),
                element_size=State("verify-element-size", "value"),
@@ -442,11 +452,12 @@ def run_buckling(design: dict, element_size: float, case: str, progress=None) ->
     background=True,
     running=[(Output("verify-run", "disabled"), True, False),
              (Output("verify-cancel", "disabled"), False, True)],
-    progress=[Output("verify-status", "children"), Output("verify-error", "hidden")],
+    progress=RUN_PROGRESS,
     cancel=[Input("verify-cancel", "n_clicks")],
     prevent_initial_call=True,
 )
 @gate.before_job(_check_before_job)
+@jobs.recorded("verify")
 def _run(set_progress, n_clicks, preset, element_size, n_modes, source=DEFAULT_SOURCE,
          current=None, sized=None, buckling=None, buckling_case=None):
     keep = dict(header=no_update, table=no_update, figure=no_update, static=no_update,
@@ -514,8 +525,14 @@ def _restore_last(ts, last, header):
     if not empty or not isinstance(last, dict) or any(k not in last for k in LAST_KEYS):
         raise dash.exceptions.PreventUpdate
     values = [last[k] for k in LAST_KEYS]
-    values[-1] = f"{last['status']} (the last comparison of this tab)"
+    values[-1] = f"{last['status']}{jobs.SHOWN_AGAIN}"
     return tuple(values)
+
+
+# back on the page while a run goes on (or after a reload): its progress, polled to the end;
+# a finished run's outputs
+jobs.restore_callback("verify", outputs=RUN_OUTPUTS, progress=RUN_PROGRESS, run="verify-run",
+                      cancel="verify-cancel", status="verify-status")
 
 
 @callback(Output("verify-status", "children", allow_duplicate=True),

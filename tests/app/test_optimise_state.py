@@ -40,7 +40,7 @@ def test_the_last_optimisation_comes_back_after_navigation(dash_duo, dash_app):
         until(lambda: dash_duo.find_elements("#opt-verdict"), timeout=30, msg=f"the result was lost ({leave})")
         assert dash_duo.find_element("#opt-verdict").text == verdict
         assert dash_duo.find_element("#opt-result-label").text == label
-        assert "the last run of this tab" in dash_duo.find_element("#opt-status").text
+        assert "the last run, shown again" in dash_duo.find_element("#opt-status").text
         until(lambda: len(dash_duo.find_elements("#opt-history-table tbody tr")) == n_rows, timeout=10)
         assert dash_duo.find_element("#opt-actions").is_displayed()
     assert not [e for e in dash_duo.get_logs() if e.get("level") == "SEVERE"]

@@ -322,7 +322,7 @@ def test_verify_page_trapezoidal_plate(dash_duo, dash_app):
     until(lambda: dash_duo.find_elements("#verify-header-name"), timeout=30, msg="the comparison was lost")
     assert dash_duo.find_element("#verify-header-name").text == "Henson trapezoidal plate (Tables 4-1, 4-2)"
     assert len(dash_duo.find_elements("#verify-table tbody tr")) == 4
-    assert "the last comparison of this tab" in dash_duo.find_element("#verify-status").text
+    assert "the last run, shown again" in dash_duo.find_element("#verify-status").text
 
 
 @pytest.mark.browser

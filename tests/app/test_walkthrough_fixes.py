@@ -53,4 +53,5 @@ def test_home_lists_only_what_does_not_exist_yet(dash_app):
     from app.pages import home
 
     names = [n for n, _ in home.PLANNED]
-    assert not {"Design", "Optimise", "Trades", "Verify"} & set(names)
+    assert not {"Design", "Optimise", "Trades", "Verify", "Design library", "Library", "Compare",
+                "Scale-out"} & set(names)

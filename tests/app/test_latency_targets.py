@@ -1,0 +1,145 @@
+"""Latency in the browser (issue 16: "a cached change <= 150 ms until the numbers update and
+<= 500 ms until every figure is drawn; first page load <= 1.5 s; measured in browser tests and
+written in the README").
+
+How it is measured (headless Chromium on this machine, the app's own server in a thread):
+
+* a *cached change* is a design the server has solved before (the engine result and the
+  figures come from the cache).  The clock starts in the page (``performance.now()``) just
+  before the change is handed to the page (Enter in the semispan's typed entry) and stops when ``#design-weight-total`` shows the new number ("numbers"), and at the
+  last ``plotly_afterplot`` of the page's figures within 3 s ("figures");
+* the *first page load* is ``performance.timing`` navigation start to the moment the Design
+  page shows its numbers and every figure, for a browser that has not seen the app (a new
+  session), with the server's cache warm (another user solved the default design before).
+
+The issue's targets are NOT met on this 2-core machine (README "Speed in the browser"): a
+cached change shows its numbers in 0.24–0.43 s and its figures in 1.5 s, the Design page's
+first load takes 5 s (the other pages 0.3–1.1 s).  Most of it is the browser's own work:
+drawing the eight figures takes 2.5–3.5 s of Chromium's main thread in software rendering
+(the 3D mode surface alone 1.0–1.3 s, the skin maps 0.6–0.8 s), during which Dash dispatches
+nothing; the server answers each cached callback in 10–90 ms.  So these tests assert the
+issue's targets where they hold (the first load of every page but Design) and otherwise
+regression bounds, about twice what is measured, named as such; each run prints what it
+measured (``-s`` shows it).
+"""
+from __future__ import annotations
+
+import statistics
+import time
+
+import pytest
+
+#: the issue's targets (ms)
+NUMBERS_MS, FIGURES_MS, FIRST_LOAD_MS = 150.0, 500.0, 1500.0
+#: regression bounds where the targets are not met yet (ms): about twice the measured values
+NUMBERS_BOUND_MS, FIGURES_BOUND_MS, DESIGN_FIRST_LOAD_BOUND_MS = 1000.0, 4000.0, 12000.0
+
+_WATCH = """
+const before = (document.getElementById('design-weight-total') || {}).textContent;
+const lat = window._lat = {t0: performance.now(), num: null, figs: {}, before: before};
+for (const gd of document.querySelectorAll('.design-graph .js-plotly-plot')) {
+  if (!gd._swHooked && gd.on) {
+    gd.on('plotly_afterplot', () => { if (window._lat) window._lat.figs[gd.parentElement.id || 'g'] = performance.now(); });
+    gd._swHooked = true;
+  }
+}
+(function poll() {
+  const el = document.getElementById('design-weight-total');
+  if (el && el.textContent !== lat.before) { lat.num = performance.now(); return; }
+  if (performance.now() - lat.t0 < 30000) requestAnimationFrame(poll);
+})();
+"""
+
+
+def _measure(dash_duo, act) -> tuple[float, float]:
+    """(numbers ms, figures ms) of one change made by ``act()``: the figures' time is the last
+    ``plotly_afterplot``, once none has come for 1.5 s."""
+    from dash.testing.wait import until
+
+    dash_duo.driver.execute_script(_WATCH)
+    act()
+    until(lambda: dash_duo.driver.execute_script("return window._lat.num;") is not None, timeout=30,
+          msg="the numbers did not change")
+    last = -1.0
+    while True:
+        time.sleep(1.5)
+        lat = dash_duo.driver.execute_script("return window._lat;")
+        newest = max(lat["figs"].values(), default=0.0)
+        if newest == last:
+            break
+        last = newest
+    figs = [t - lat["t0"] for t in lat["figs"].values()]
+    return lat["num"] - lat["t0"], max(figs) if figs else 0.0
+
+
+def _typed(dash_duo, selector, value):
+    from selenium.webdriver.common.keys import Keys
+
+    el = dash_duo.find_element(selector)
+    el.send_keys(Keys.CONTROL, "a")
+    el.send_keys(str(value))
+
+    def act():
+        el.send_keys(Keys.ENTER)
+    return act
+
+
+def _settle(dash_duo, text_before):
+    from dash.testing.wait import until
+
+    until(lambda: dash_duo.find_element("#design-weight-total").text != text_before, timeout=60)
+    time.sleep(1.5)
+
+
+@pytest.mark.browser
+def test_a_cached_change_updates_numbers_and_figures_in_time(dash_duo, dash_app):
+    dash_duo.driver.set_window_size(1600, 1000)
+    dash_duo.start_server(dash_app)
+    dash_duo.wait_for_page(url=f"{dash_duo.server_url}/design", timeout=20)
+    dash_duo.wait_for_element("#design-weight-total", timeout=60)
+    time.sleep(2.0)
+    base = dash_duo.find_element("#design-semispan-input").get_attribute("value")
+    other = str(float(base) + 12)
+    # solve both designs once (the cache), then measure the changes between them
+    w0 = dash_duo.find_element("#design-weight-total").text
+    _typed(dash_duo, "#design-semispan-input", other)()
+    _settle(dash_duo, w0)
+    w1 = dash_duo.find_element("#design-weight-total").text
+    _typed(dash_duo, "#design-semispan-input", base)()
+    _settle(dash_duo, w1)
+    numbers, figures = [], []
+    for value in (other, base, other, base):
+        n, f = _measure(dash_duo, _typed(dash_duo, "#design-semispan-input", value))
+        numbers.append(n)
+        figures.append(f)
+    print(f"\ncached change: numbers {[round(x) for x in numbers]} ms (median "
+          f"{statistics.median(numbers):.0f}), figures {[round(x) for x in figures]} ms (median "
+          f"{statistics.median(figures):.0f})")
+    assert max(numbers) <= NUMBERS_BOUND_MS, numbers       # target NUMBERS_MS: not met
+    assert max(figures) <= FIGURES_BOUND_MS, figures       # target FIGURES_MS: not met
+
+
+@pytest.mark.browser
+def test_the_first_page_load_is_quick(dash_duo, dash_app):
+    from dash.testing.wait import until
+
+    dash_duo.start_server(dash_app)
+    dash_duo.wait_for_page(url=f"{dash_duo.server_url}/design", timeout=20)   # warms the server cache
+    dash_duo.wait_for_element("#design-weight-total", timeout=60)
+    time.sleep(2.0)
+    loads = []
+    for path in ("/design", "/", "/optimise", "/trades", "/verify", "/panel"):
+        dash_duo.driver.delete_all_cookies()                   # a new browser session
+        dash_duo.driver.execute_script("window.sessionStorage.clear();")
+        dash_duo.driver.get(f"{dash_duo.server_url}{path}")
+        ready = {"/design": "#design-weight-total", "/": ".page.home", "/optimise": "#opt-run",
+                 "/trades": "#trade-run", "/verify": "#verify-run", "/panel": "#panel-freq-table tbody tr"}[path]
+        dash_duo.wait_for_element(ready, timeout=30)
+        if path == "/design":
+            until(lambda: len(dash_duo.find_elements(".design-graph .js-plotly-plot .main-svg")) >= 4, timeout=30)
+        ms = dash_duo.driver.execute_script("return performance.now();")
+        loads.append((path, ms))
+    print("\nfirst page load (navigation start to content): "
+          + ", ".join(f"{p} {ms:.0f} ms" for p, ms in loads))
+    assert max(ms for p, ms in loads if p != "/design") <= FIRST_LOAD_MS, loads
+    assert dict(loads)["/design"] <= DESIGN_FIRST_LOAD_BOUND_MS, loads   # target FIRST_LOAD_MS: not met
