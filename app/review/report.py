@@ -36,7 +36,6 @@ from __future__ import annotations
 import datetime as _dt
 import html
 import json
-import math
 import os
 import re
 import shutil
@@ -52,7 +51,7 @@ import plotly.io as pio
 
 from app import cache as _cache
 from app.review import figures as review_figures
-from app.review.compare import Comparison, fmt_difference, fmt_percent, fmt_value, governing_where, skin_of
+from app.review.compare import Comparison, _num, fmt_difference, fmt_percent, fmt_value, governing_where, skin_of
 from app.wing_figures import flutter as wf_flutter
 from app.wing_figures import lift as wf_lift
 from app.wing_figures import margins as wf_margins
@@ -123,16 +122,6 @@ def report_filename(baseline: str, candidate: str | None = None, date: _dt.date 
 
 def _esc(v: Any) -> str:
     return html.escape(str(v), quote=True)
-
-
-def _num(v: Any) -> float | None:
-    if isinstance(v, bool) or v is None:
-        return None
-    try:
-        v = float(v)
-    except (TypeError, ValueError):
-        return None
-    return v if math.isfinite(v) else None
 
 
 def _fmt(v: Any, digits: int = 5) -> str:
