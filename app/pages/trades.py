@@ -55,7 +55,7 @@ from dash import Input, Output, State, callback, dash_table, dcc, html, no_updat
 
 import engine.design.matrix as M
 import engine.sizing.trade as T
-from app import forms, gate, jobs, validate
+from app import forms, gate, jobs, settings, validate
 from app import trades_views as V
 from app.components import card as _card
 from app.components import field as _field
@@ -195,7 +195,11 @@ def _form() -> html.Div:
               ]),
               html.P(id="trade-order-hint", className="hint", children=(
                   "henson-table-6-3 (18 cases) takes about 30 s at order 8, the dissertation's "
-                  "order, with two processes; order 6 is a quick run."))),
+                  "order, with two processes; order 6 is a quick run.")),
+              *([html.P(id="trade-workers-hint", className="hint", children=(
+                  "The cases run on the Celery workers (STEERWING_REDIS_URL is set): one task per "
+                  "case, as many at once as the workers have processes; the Processes field is "
+                  "not used."))] if settings.load().redis_url else [])),
         _card("User sweep", html.Div(id="trade-sweep-block", children=[
             _field("Wing preset", "", dcc.Dropdown(
                 id="trade-design", options=[{"label": n, "value": n} for n in presets],
