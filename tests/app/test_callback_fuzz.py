@@ -67,6 +67,25 @@ EXCEPTION_TEXT = re.compile(
     r"invalid literal for|index out of range|takes \d+ positional")
 
 
+#: callbacks that write a review report (HTML with plotly inlined, or a PDF printed by
+#: Chromium): fuzzed on their own, with a few payloads (test_report_downloads_survive_...)
+SLOW_OUTPUTS = ("cmp-report-download.data", "cmp-pdf-download.data")
+
+_SCRIPT = re.compile(r"<script\b.*?</script>", re.S | re.I)
+
+
+def _without_scripts(v):
+    """A response with the <script> blocks of any HTML document in it removed: a downloaded
+    review report inlines plotly.js, whose source says "TypeError" without any error."""
+    if isinstance(v, str):
+        return _SCRIPT.sub("<script/>", v) if v.lstrip()[:15].lower().startswith("<!doctype html") else v
+    if isinstance(v, list):
+        return [_without_scripts(x) for x in v]
+    if isinstance(v, dict):
+        return {k: _without_scripts(x) for k, x in v.items()}
+    return v
+
+
 # ---------------------------------------------------------------------- fixtures
 
 class _Errors(logging.Handler):
@@ -140,8 +159,11 @@ class Site:
         self.client, self.callback_map, self.deps = client, callback_map, deps
         self.values, self.jobs, self.errors = values, jobs, errors
 
-    def server_deps(self, background: bool | None = False) -> list[dict]:
-        out = [d for d in self.deps if "callback" in self.callback_map[d["output"]]]
+    def server_deps(self, background: bool | None = False, slow: bool = False) -> list[dict]:
+        """The server-side callbacks (background or not); the review-report downloads (seconds
+        each: figures, plotly inlined, a Chromium print) only with ``slow``."""
+        out = [d for d in self.deps if "callback" in self.callback_map[d["output"]]
+               and (slow or not any(o in d["output"] for o in SLOW_OUTPUTS))]
         if background is None:
             return out
         return [d for d in out if bool(self.callback_map[d["output"]].get("background")) == background]
@@ -194,7 +216,14 @@ class Site:
         500, a traceback or exception text, nor an error in the log."""
         text = r.get_data(as_text=True)
         assert r.status_code in (200, 204) or 400 <= r.status_code < 500, f"{what}: HTTP {r.status_code}"
-        assert not EXCEPTION_TEXT.search(text), f"{what}: {EXCEPTION_TEXT.search(text).group()} in {text[:300]!r}"
+        scanned = text
+        if r.status_code == 200:
+            try:
+                scanned = json.dumps(_without_scripts(json.loads(text)))
+            except ValueError:
+                pass
+        assert not EXCEPTION_TEXT.search(scanned), \
+            f"{what}: {EXCEPTION_TEXT.search(scanned).group()} in {scanned[:300]!r}"
         if r.status_code == 200:
             json.loads(text)
         elif r.status_code != 204:
@@ -409,6 +438,34 @@ def test_every_value_the_page_offers_is_accepted(site):
                 r = site.post(site.body(dep, vals, trigger=k))
                 site.check(r, f"{_name(dep)} <- {slot['id']} = {option!r}")
                 assert r.status_code in (200, 204), f"{slot['id']} = {option!r}: {r.get_data(as_text=True)[:200]}"
-                assert ", got " not in r.get_data(as_text=True), f"{slot['id']} = {option!r} refused"
+                body = r.get_data(as_text=True)
+                if r.status_code == 200:
+                    body = json.dumps(_without_scripts(json.loads(body)))
+                assert ", got " not in body, f"{slot['id']} = {option!r} refused"
                 n += 1
     assert n > 20
+
+
+def test_report_downloads_survive_crafted_stores_and_sources(site):
+    """The review-report downloads (too slow for the full crafted-value sweep) against the
+    store they read (``opt-last``) and their source pickers: each crafted value is answered
+    with a message or a file, never an error."""
+    deps = [d for d in site.server_deps(background=False, slow=True)
+            if any(o in d["output"] for o in SLOW_OUTPUTS)]
+    assert len(deps) == 2
+    n = 0
+    for dep in deps:
+        base = site.baseline(dep)
+        pdf = "cmp-pdf-download" in dep["output"]            # a Chromium print each: one call
+        for k, slot in enumerate(site.slots(dep)):
+            if slot["id"] not in (("opt-last",) if pdf else ("opt-last", "cmp-baseline-source")):
+                continue
+            for name in (("text",) if pdf else ("text", "object")):
+                vals = list(base)
+                vals[k] = json.loads(PAYLOADS[name]) if name in PAYLOADS else name
+                vals[0] = 1                                     # the button was clicked
+                r = site.post(site.body(dep, vals))
+                site.check(r, f"{dep['output']} <- {slot['id']} = {name}")
+                n += 1
+    assert n >= 5
+    assert not site.errors.records, [rec.getMessage() for rec in site.errors.records][:3]
