@@ -322,9 +322,12 @@ def restore_callback(page: str, *, outputs: dict[str, Output], progress: list[Ou
         put(Output(cancel, "disabled"), True)
         return (*values, True)
 
+    # the poll's id, an input that never changes, makes this callback's id differ from the
+    # page's own Cancel callback: Dash names a duplicate output after the callback's inputs, and
+    # the same inputs would give both one id (the later would replace the earlier)
     @callback(Output(status, "children", allow_duplicate=True), Input(cancel, "n_clicks"),
-              prevent_initial_call=True)
-    def _cancelled(n_clicks):
+              Input(poll_id, "id"), prevent_initial_call=True)
+    def _cancelled(n_clicks, _poll):
         """The job's own process is ended by Dash when this tab started it; a job this tab
         re-attached to is asked to stop through its record.  Either way the record says so."""
         if not n_clicks:

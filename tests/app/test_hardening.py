@@ -97,7 +97,7 @@ def test_gunicorn_from_the_procfile_limits_request_lines(tmp_path):
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[2]
-    line = (root / "Procfile").read_text().split("web:", 1)[1].strip()
+    line = (root / "Procfile").read_text().split("web:", 1)[1].splitlines()[0].strip()   # the web line only
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]

@@ -16,7 +16,7 @@ import pytest
 from .ui import click_radio, select_option, set_input
 
 
-def _start_optimisation(dash_duo, maxiter=25):
+def _start_optimisation(dash_duo, maxiter=18):
     dash_duo.wait_for_page(url=f"{dash_duo.server_url}/optimise", timeout=20)
     dash_duo.wait_for_element("#opt-preset", timeout=20)
     select_option(dash_duo, "#opt-preset", "business-jet")
@@ -95,13 +95,17 @@ def test_cancel_stops_a_reattached_optimisation(dash_duo, dash_app, app_cache_di
         return json.loads(records[0].read_text())["state"]
     until(lambda: state() == "cancelled", timeout=30, msg="the record does not say cancelled")
     # a live job touches its record at each iteration and every 5 s (heartbeat): a stopped one
-    # does not; the reload left no browser poll that could have ended its process
-    time.sleep(8.0)
-    stamp = json.loads(records[0].read_text())["updated"]
-    time.sleep(7.0)
-    rec = json.loads(records[0].read_text())
+    # does not.  The reload left no browser poll that could have ended its process, so the job
+    # itself must see the cancel at its next iteration: within 90 s on a busy machine
+    deadline = time.time() + 90
+    stamp, still = None, False
+    while time.time() < deadline and not still:
+        time.sleep(7.0)
+        rec = json.loads(records[0].read_text())
+        still = rec["updated"] == stamp
+        stamp = rec["updated"]
+    assert still, "the cancelled job is still running"
     assert rec["state"] == "cancelled"
-    assert rec["updated"] == stamp, "the cancelled job is still running"
     # a reload after the cancel shows no running job
     dash_duo.driver.refresh()
     dash_duo.wait_for_element("#opt-run", timeout=20)
@@ -165,7 +169,7 @@ def test_a_running_verification_reattaches(dash_duo, dash_app):
     dash_duo.wait_for_element("#verify-run:not([disabled])", timeout=20)
     dash_duo.wait_for_element("#verify-preset", timeout=20)
     select_option(dash_duo, "#verify-preset", "henson-tow-steered-wing")
-    set_input(dash_duo, "#verify-element-size", 6)
+    set_input(dash_duo, "#verify-element-size", 8)
     set_input(dash_duo, "#verify-modes", 4)
     dash_duo.find_element("#verify-run").click()
     status = lambda: dash_duo.find_element("#verify-status").text  # noqa: E731

@@ -46,7 +46,7 @@ def _gunicorn(tmp_path):
         try:
             if urllib.request.urlopen(url + "/", timeout=5).status == 200:
                 return proc, url
-        except (urllib.error.URLError, ConnectionError):
+        except (urllib.error.URLError, ConnectionError, TimeoutError):   # still importing the app
             time.sleep(0.25)
     proc.kill()
     pytest.fail("gunicorn did not start")
