@@ -137,7 +137,7 @@ def sync_js(f: fields.Field, positions: bool) -> str:
         if (!window._steerwingSliderKeys) {{
             window._steerwingSliderKeys = true;
             document.addEventListener('keydown', e => {{
-                if (e.target && e.target.closest && e.target.closest('.design-slider')) {{
+                if (e.target && e.target.closest && e.target.closest('.design-slider, [role=slider]')) {{
                     window._steerwingSliderKeyAt = performance.now();
                 }}
             }}, true);

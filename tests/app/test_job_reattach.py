@@ -88,8 +88,10 @@ def test_cancel_stops_a_reattached_optimisation(dash_duo, dash_app, app_cache_di
           msg="Run is not offered again after Cancel")
     # the job itself stops: its record ends as cancelled within a few iterations
     import json
-    records = list((app_cache_dir / "jobs").glob("*/optimise.json"))
-    assert len(records) == 1
+    # this browser session's record (the cache folder is shared by the tests of the session)
+    sid = dash_duo.driver.get_cookie("steerwing_session")["value"]
+    records = [app_cache_dir / "jobs" / sid / "optimise.json"]
+    assert records[0].is_file()
 
     def state():
         return json.loads(records[0].read_text())["state"]

@@ -337,6 +337,8 @@ def test_trades_page_sweep_and_export(dash_duo, dash_app):
     dash_duo.driver.save_screenshot(SCREENSHOT)
 
     # the 18-case preset in two processes, cancelled once the first cases are in
+    import psutil
+    fixtures = {p.pid for p in psutil.Process().children(recursive=True)}
     _select(dash_duo, "#trade-preset", "henson-table-6-3 (18 cases)")
     dash_duo.wait_for_element("#trade-sweep-block.sweep-off", timeout=5)
     _set(dash_duo, "#trade-order", 6)
@@ -358,12 +360,12 @@ def test_trades_page_sweep_and_export(dash_duo, dash_app):
     dash_duo.wait_for_element("#trade-run:not([disabled])", timeout=10)
     n = len(dash_duo.find_elements("#trade-table td[data-dash-column='case']"))
     assert 1 <= n < 18
-    # the job and its worker processes are gone
-    import psutil
+    # the job and its worker processes are gone (processes of the session's fixtures, such as
+    # the Celery workers of the scale-out tests, were there before the run and stay)
     deadline = time.time() + 10
     while time.time() < deadline:
         left = [p for p in psutil.Process().children(recursive=True)
-                if "python" in " ".join(p.cmdline()[:1]).lower()]
+                if p.pid not in fixtures and "python" in " ".join(p.cmdline()[:1]).lower()]
         if not left:
             break
         time.sleep(0.3)
