@@ -50,10 +50,13 @@ def test_the_design_survives_navigation_and_undo_redo_reset_work(dash_duo, dash_
     dash_duo.wait_for_element("#design-modes-table", timeout=60)
     start = _semispan(dash_duo)
     for value in ("300", "310"):
+        weight = dash_duo.find_element("#design-weight-total").text
         set_input(dash_duo, "#design-semispan-input", value)
         dash_duo.find_element("#design-semispan-input").send_keys(Keys.TAB)
-        until(lambda v=value: f"{v}" in _status(dash_duo) or not dash_duo.find_element("#design-undo")
-              .get_attribute("disabled"), timeout=30)
+        # the edit is solved (and so kept for the session) once the numbers show it: the Undo
+        # button alone is no sign after the first edit
+        until(lambda w=weight: dash_duo.find_element("#design-weight-total").text != w, timeout=60,
+              msg=f"the semispan {value} was not solved")
         until(lambda: dash_duo.find_element("#design-undo").get_attribute("disabled") is None, timeout=30,
               msg="Undo never enabled")
     until(lambda: _semispan(dash_duo) == "310", timeout=10)
