@@ -337,7 +337,7 @@ def run_matrix(matrix: dict, broker: str, progress: Callable | None = None, *,
             progress(done, len(cases), row)
         for j in range(len(cases)):
             if j != i and keys[j] is not None and keys[j] == keys[i] and rows[j] is None:
-                rows[j] = _same_problem_row(matrix, cases[j], row)
+                rows[j] = T.same_problem_row(matrix, cases[j], row)
                 by_worker[str(cases[j].get("case"))] = by_worker.get(str(row.get("case")))
                 done += 1
                 if progress:
@@ -399,16 +399,4 @@ def run_matrix(matrix: dict, broker: str, progress: Callable | None = None, *,
                     seconds=time.perf_counter() - t0)
     return T.TradeTable(rows, meta)
 
-
-def _same_problem_row(matrix: dict, case: dict, row: dict) -> dict:
-    """The row of ``case``, which poses the same problem as ``row``'s case (sized once):
-    as :func:`engine.sizing.trade.run_matrix` writes it."""
-    out = dict(row, case=case.get("case"), time_s=0.0, constraints="+".join(case.get("constraints", ["strain"])),
-               message=f"same problem as case {row['case']}: {row.get('message', '')}")
-    if isinstance(row.get("design"), dict):
-        out["design"] = T._label_design(
-            row["design"], matrix, case.get("case"),
-            f"Same problem as case {row['case']} of the trade matrix {T._matrix_label(matrix)!r} "
-            f"(sized once): {row['design'].get('notes', '')}")
-    return out
 

@@ -326,6 +326,19 @@ def _problem_key(matrix: dict, case: dict) -> str | None:
     return repr(o)
 
 
+def same_problem_row(matrix: dict, case: dict, row: dict) -> dict:
+    """The row of ``case``, which poses the same problem as ``row``'s case (sized once): its
+    own case name and constraints, no time of its own, the sized design relabelled."""
+    out = dict(row, case=case.get("case"), time_s=0.0, constraints="+".join(case.get("constraints", ["strain"])),
+               message=f"same problem as case {row['case']}: {row.get('message', '')}")
+    if isinstance(row.get("design"), dict):
+        out["design"] = _label_design(
+            row["design"], matrix, case.get("case"),
+            f"Same problem as case {row['case']} of the trade matrix {_matrix_label(matrix)!r} "
+            f"(sized once): {row['design'].get('notes', '')}")
+    return out
+
+
 def run_matrix(matrix: dict, processes: int | None = None, progress=None) -> TradeTable:
     """Every case's row, in order, as a :class:`TradeTable` (its ``meta``: the matrix's
     :func:`metadata`).  Cases that pose the same problem (`_problem_key`) are sized
@@ -351,14 +364,7 @@ def run_matrix(matrix: dict, processes: int | None = None, progress=None) -> Tra
             progress(done, len(cases), row)
         for j in range(len(cases)):
             if j != i and keys[j] is not None and keys[j] == keys[i] and rows[j] is None:
-                rows[j] = dict(row, case=cases[j].get("case"), time_s=0.0,
-                               constraints="+".join(cases[j].get("constraints", ["strain"])),
-                               message=f"same problem as case {row['case']}: {row.get('message', '')}")
-                if isinstance(row.get("design"), dict):
-                    rows[j]["design"] = _label_design(
-                        row["design"], matrix, cases[j].get("case"),
-                        f"Same problem as case {row['case']} of the trade matrix {_matrix_label(matrix)!r} "
-                        f"(sized once): {row['design'].get('notes', '')}")
+                rows[j] = same_problem_row(matrix, cases[j], row)
                 done += 1
                 if progress:
                     progress(done, len(cases), rows[j])
