@@ -17,10 +17,27 @@ from typing import Sequence
 
 import numpy as np
 import plotly.graph_objects as go
+import plotly.io as pio
 
 INK = "#1f2933"
 MUTED = "#6b7785"
 FONT = "Inter, Segoe UI, Helvetica Neue, Arial, sans-serif"
+
+#: the app's plotly template: layout defaults only.  plotly.py's default template ("plotly")
+#: carries about 7 kB of per-trace-type defaults in every figure, which the browser parses
+#: and applies on every redraw; the figures set their own colours and styles.
+TEMPLATE = go.layout.Template(layout=dict(
+    colorway=["#636efa", "#EF553B", "#00cc96", "#ab63fa", "#FFA15A", "#19d3f3", "#FF6692",
+              "#B6E880", "#FF97FF", "#FECB52"],
+    hovermode="closest", hoverlabel=dict(align="left"),
+    xaxis=dict(automargin=True, gridcolor="#eef1f4", zerolinecolor="#d5dbe1", linecolor="#c5ccd3",
+               title=dict(standoff=15)),
+    yaxis=dict(automargin=True, gridcolor="#eef1f4", zerolinecolor="#d5dbe1", linecolor="#c5ccd3",
+               title=dict(standoff=15)),
+    coloraxis=dict(colorbar=dict(outlinewidth=0)),
+))
+pio.templates["steerwing"] = TEMPLATE
+pio.templates.default = "steerwing"
 RESAMPLE_POINTS = 81  # per direction, for non-rectangular panels
 
 MODE_LABEL = "w / max|w|"

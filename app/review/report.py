@@ -239,7 +239,7 @@ def _modes(s: Subject, figs: _Figures, prefix: str) -> str:
              _num((part[i] or {}).get("chordwise"))) for i, f in enumerate(freqs)]
     table = _table(("mode", "frequency (Hz)", "label", "bending share (–)", "torsion share (–)",
                     "chordwise share (–)"), rows)
-    return table + _try(lambda: figs.html(wf_modes.mode_figure(s.result, 0), prefix, "mode-1", 520), "Mode 1")
+    return table + _try(lambda: figs.html(wf_modes.mode_figure(s.result, 0, "3d"), prefix, "mode-1", 520), "Mode 1")
 
 
 def _margins(s: Subject, figs: _Figures, prefix: str) -> str:

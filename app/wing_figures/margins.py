@@ -12,7 +12,7 @@ import numpy as np
 import plotly.graph_objects as go
 
 from app.figures import INK, MUTED, empty_figure
-from app.wing_figures.result_grid import outline_from_grid, resample_segments, segment_arrays
+from app.wing_figures.result_grid import outline_from_grid, resample_segments, segment_arrays, zero_contour
 from app.wing_figures.style import layout, plan_axes
 
 __all__ = [
@@ -113,11 +113,10 @@ def strain_margin_figure(result: Mapping, case_index: int = 0, layer_index: int 
         x=ys, y=xs, z=zt, colorscale=MARGIN_SCALE, zmin=lo, zmax=hi, zsmooth=False,
         colorbar=_margin_colorbar("strain margin"), hoverongaps=False, name="margin",
         hovertemplate="y = %{x:.1f} in<br>x = %{y:.1f} in<br>margin = %{z:+.3f}<extra></extra>"))
-    if np.nanmin(Z) < 0 < np.nanmax(Z):  # the zero-margin line
-        fig.add_trace(go.Contour(
-            x=ys, y=xs, z=zt, contours=dict(start=0, end=0, size=1, coloring="none"),
-            line=dict(color="#7f0000", width=2), showscale=False, hoverinfo="skip",
-            name="margin = 0"))
+    if np.nanmin(Z) < 0 < np.nanmax(Z):  # the zero-margin line, traced on the engine's grid
+        zx, zy = zero_contour(segs)
+        fig.add_trace(go.Scatter(x=zy, y=zx, mode="lines", line=dict(color="#7f0000", width=2),
+                                 hoverinfo="skip", name="margin = 0"))
     # the minimum on the engine's own grid points
     best = None
     for X, Y, W in segs:

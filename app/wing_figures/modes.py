@@ -1,5 +1,6 @@
-"""A vibration mode of the wing: in 3D the mode shape w / max|w| over the planform (x, y in
-in), z exaggerated; an in-plane mode (the engine's ``modes.inplane`` shape, u and v scaled to
+"""A vibration mode of the wing: in plan view (the default) the mode shape w / max|w| as a
+map over the planform (x, y in in) with its nodal lines (w = 0), or in 3D as a surface with z
+exaggerated; an in-plane mode (the engine's ``modes.inplane`` shape, u and v scaled to
 max |(u, v)| = 1) as its deformed planform seen from above, the undeformed outline beside it.
 The frequency (Hz) and the engine's label are in the title."""
 from __future__ import annotations
@@ -9,11 +10,15 @@ from typing import Mapping
 import numpy as np
 import plotly.graph_objects as go
 
-from app.figures import MUTED, empty_figure
-from app.wing_figures.result_grid import outline_from_grid, segment_arrays
+from app.figures import INK, MUTED, empty_figure
+from app.wing_figures.result_grid import outline_from_grid, resample_segments, segment_arrays, zero_contour
 from app.wing_figures.style import MODE_SCALE, layout, plan_axes
 
-__all__ = ["mode_figure", "inplane_mode_figure"]
+__all__ = ["mode_figure", "inplane_mode_figure", "MODE_VIEWS"]
+
+#: how a bending or torsion mode is drawn: a plan-view map of w / max|w| with its nodal lines
+#: (the default: the browser draws it in a fraction of the 3D surface's time), or the 3D surface
+MODE_VIEWS = ("plan", "3d")
 
 
 def _title(modes: Mapping, index: int) -> str:
@@ -40,18 +45,22 @@ def inplane_mode_figure(result: Mapping, index: int) -> go.Figure:
     ol = outline_from_grid(us)
     fig.add_trace(go.Scatter(x=ol[:, 1], y=ol[:, 0], mode="lines", line=dict(color="#9aa5b1", width=2),
                              name="undeformed outline", hoverinfo="skip"))
-    first = True
+    # every deformed grid line in one trace, lines separated by gaps (one trace draws at a
+    # fraction of the cost of one trace per line)
+    px, py, pm = [], [], []
     for (X, Y, U), (_, _, V) in zip(us, vs):
         Xd, Yd = X + scale * U, Y + scale * V
         mag = np.hypot(U, V)
         for lines in ((Xd, Yd, mag), (Xd.T, Yd.T, mag.T)):
             for xs, ys, ms in zip(*lines):
-                fig.add_trace(go.Scatter(
-                    x=ys, y=xs, mode="lines", line=dict(color="#1d5f8a", width=1.5), showlegend=first,
-                    name="deformed (u, v)", legendgroup="deformed", customdata=ms,
-                    hovertemplate="y = %{x:.1f} in<br>x = %{y:.1f} in<br>|(u, v)| / max = %{customdata:.3f}"
-                                  "<extra></extra>"))
-                first = False
+                px += [*ys.tolist(), None]
+                py += [*xs.tolist(), None]
+                pm += [*ms.tolist(), None]
+    fig.add_trace(go.Scatter(
+        x=px, y=py, mode="lines", line=dict(color="#1d5f8a", width=1.5), name="deformed (u, v)",
+        legendgroup="deformed", customdata=pm, connectgaps=False,
+        hovertemplate="y = %{x:.1f} in<br>x = %{y:.1f} in<br>|(u, v)| / max = %{customdata:.3f}"
+                      "<extra></extra>"))
     layout(fig, _title(modes, index), margin=dict(l=50, r=10, t=44, b=40))
     plan_axes(fig)
     fig.update_layout(annotations=[dict(text=f"in-plane mode: u, v drawn ×{scale:.3g} in per unit of "
@@ -61,8 +70,10 @@ def inplane_mode_figure(result: Mapping, index: int) -> go.Figure:
     return fig
 
 
-def mode_figure(result: Mapping, index: int = 0) -> go.Figure:
-    """Mode ``index`` (0-based) in 3D: w / max|w| over the planform, z exaggerated."""
+def mode_figure(result: Mapping, index: int = 0, view: str = "plan") -> go.Figure:
+    """Mode ``index`` (0-based): w / max|w| over the planform in plan view with its nodal lines
+    (``view`` "plan") or in 3D with z exaggerated (``view`` "3d"); an in-plane mode from
+    above in either view."""
     modes = result.get("modes") or {}
     shapes = modes.get("shapes") or []
     if not shapes:
@@ -74,6 +85,8 @@ def mode_figure(result: Mapping, index: int = 0) -> go.Figure:
     segs = segment_arrays(result.get("grid") or {}, shapes[index])
     if not segs:
         return empty_figure("No mode shape on the result grid")
+    if view != "3d":
+        return plan_mode_figure(modes, index, segs)
     allx = np.concatenate([X.ravel() for X, _, _ in segs])
     ally = np.concatenate([Y.ravel() for _, Y, _ in segs])
     span_x, span_y = float(np.ptp(allx)) or 1.0, float(np.ptp(ally)) or 1.0
@@ -111,4 +124,28 @@ def mode_figure(result: Mapping, index: int = 0) -> go.Figure:
     ), annotations=[dict(text=f"w drawn ×{scale:.3g} in per unit of w / max|w|", x=0, y=0,
                          xref="paper", yref="paper", xanchor="left", yanchor="bottom",
                          showarrow=False, font=dict(size=11, color=MUTED))])
+    return fig
+
+
+def plan_mode_figure(modes: Mapping, index: int, segs) -> go.Figure:
+    """Mode ``index`` from above: w / max|w| on the plan-view grid (-1 blue … +1 red) and its
+    nodal lines (the w = 0 contour), over the planform outline."""
+    ys, xs, Z = resample_segments(segs)
+    fig = go.Figure(go.Heatmap(
+        x=ys, y=xs, z=Z.T.astype(np.float32), colorscale=MODE_SCALE, zmin=-1.0, zmax=1.0, zmid=0.0,
+        zsmooth=False, hoverongaps=False, name="w / max|w|",
+        colorbar=dict(title=dict(text="w / max|w|", side="right", font=dict(size=11)), thickness=14,
+                      outlinewidth=0, len=0.9),
+        hovertemplate="y = %{x:.1f} in<br>x = %{y:.1f} in<br>w / max|w| = %{z:+.3f}<extra></extra>"))
+    nx_, ny_ = zero_contour(segs)
+    fig.add_trace(go.Scatter(x=ny_, y=nx_, mode="lines", line=dict(color=INK, width=1.5, dash="dot"),
+                             hoverinfo="skip", name="nodal line (w = 0)", showlegend=False))
+    ol = outline_from_grid(segs)
+    fig.add_trace(go.Scatter(x=ol[:, 1], y=ol[:, 0], mode="lines", line=dict(color=INK, width=2),
+                             hoverinfo="skip", name="outline", showlegend=False))
+    sub = f"<br><span style='font-size:11px;color:{MUTED}'>dotted: nodal lines (w = 0)</span>"
+    layout(fig, _title(modes, index) + sub, margin=dict(l=60, r=10, t=64, b=48))
+    plan_axes(fig)
+    fig.update_xaxes(showgrid=False)
+    fig.update_yaxes(showgrid=False)
     return fig

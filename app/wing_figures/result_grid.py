@@ -3,7 +3,8 @@
 The result's ``grid`` holds per planform segment the arrays ``x`` (aft, in) and ``y``
 (spanwise, in) of the points at which fields (mode shapes, deflection w in in, margins)
 are given: :func:`segment_arrays` pairs them with a field, :func:`outline_from_grid`
-traces the planform outline along the grid's boundary and :func:`resample_segments`
+traces the planform outline along the grid's boundary, :func:`zero_contour` traces where a
+field is zero (a mode's nodal lines) and :func:`resample_segments`
 resamples a field onto one Cartesian plan-view grid (:data:`RESAMPLE` points along y
 and x), NaN outside the planform.
 """
@@ -13,7 +14,7 @@ from typing import Mapping
 
 import numpy as np
 
-__all__ = ["RESAMPLE", "segment_arrays", "outline_from_grid", "resample_segments"]
+__all__ = ["RESAMPLE", "segment_arrays", "outline_from_grid", "resample_segments", "zero_contour"]
 
 #: plan-view resampling of fields (points along y and x)
 RESAMPLE = (133, 81)
@@ -83,3 +84,45 @@ def resample_segments(segs, n: tuple[int, int] = RESAMPLE):
             zi = griddata((X[ok], Y[ok]), W[ok], (gx, gy), method="linear")
         Z = np.where(np.isnan(Z), zi, Z)
     return ys, xs, Z
+
+
+def _crossing(pa, pb, wa, wb):
+    """The point where the linear interpolation of w from ``pa`` (wa) to ``pb`` (wb) is zero."""
+    t = wa / (wa - wb)
+    return pa + t * (pb - pa)
+
+
+def zero_contour(segs) -> tuple[list, list]:
+    """The lines where the field is zero (marching squares on each segment's own grid, linear
+    along the cell edges; a saddle cell is split by the sign of its centre value), as
+    ``(x, y)`` point lists with ``None`` between line pieces (plotly's gaps).  A point with
+    w = 0 exactly counts as positive."""
+    out_x: list = []
+    out_y: list = []
+    for X, Y, W in segs:
+        P = np.stack([X, Y], axis=-1)
+        pos = W >= 0
+        ny, nx = W.shape
+        for i in range(ny - 1):
+            for j in range(nx - 1):
+                corners = ((i, j), (i, j + 1), (i + 1, j + 1), (i + 1, j))   # round the cell
+                signs = [pos[c] for c in corners]
+                if all(signs) or not any(signs):
+                    continue
+                vals = [W[c] for c in corners]
+                if not all(np.isfinite(vals)):
+                    continue
+                pts = []
+                for k in range(4):                     # edges k -> k+1, in order round the cell
+                    a, b = corners[k], corners[(k + 1) % 4]
+                    if pos[a] != pos[b]:
+                        pts.append(_crossing(P[a], P[b], W[a], W[b]))
+                if len(pts) == 4:                      # a saddle: pair the crossings by the centre
+                    centre_pos = sum(vals) / 4.0 >= 0
+                    pairs = ((0, 1), (2, 3)) if centre_pos != signs[1] else ((0, 3), (1, 2))
+                else:
+                    pairs = ((0, 1),)
+                for m, n in pairs:
+                    out_x += [float(pts[m][0]), float(pts[n][0]), None]
+                    out_y += [float(pts[m][1]), float(pts[n][1]), None]
+    return out_x, out_y

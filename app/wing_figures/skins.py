@@ -60,7 +60,7 @@ def skin_map_figure(result: Mapping, view: str = "thickness", layer: int = 0) ->
         ys, xs, Z = resample_segments(segs)
         unit, label = ("in", "thickness") if view == "thickness" else ("%", f"{name} share")
         fig.add_trace(go.Heatmap(
-            x=ys, y=xs, z=Z.T, zmin=0, zmax=zmax if view == "thickness" else 100, colorscale="Blues",
+            x=ys, y=xs, z=Z.T.astype(np.float32), zmin=0, zmax=zmax if view == "thickness" else 100, colorscale="Blues",
             showscale=c == 1, hoverongaps=False, name=surf,
             colorbar=dict(title=dict(text=f"{label} ({unit})", side="right"), thickness=14, outlinewidth=0),
             hovertemplate=f"y = %{{x:.1f}} in<br>x = %{{y:.1f}} in<br>{label} = %{{z:.4g}} {unit}<extra>{surf}</extra>"),

@@ -52,6 +52,10 @@ def layout(fig: go.Figure, title: str | None, *, legend: bool = False,
         hoverlabel=dict(font=dict(family=FONT)),
         uirevision="design",  # keep zoom / camera across updates
     )
+    # the margins above are sized for the axes' numbers and titles: without automargin the
+    # browser lays each figure out once (with it, about twice as long for a plan view)
+    fig.update_xaxes(automargin=False)
+    fig.update_yaxes(automargin=False)
     return fig
 
 

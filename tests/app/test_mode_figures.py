@@ -41,9 +41,60 @@ def test_an_in_plane_mode_is_drawn_from_above_with_its_deformed_planform(jet):
     y0 = np.asarray(jet["grid"]["y"][0], float)
     u = np.asarray(m["inplane"][k]["u"][0], float)
     s = 0.08 * max(np.ptp(x0), np.ptp(y0))
-    first = deformed[0]
-    np.testing.assert_allclose(np.asarray(first.y), x0[0] + s * u[0], rtol=1e-12)
+    # every grid line is in one trace, lines separated by gaps (None): the first line first
+    assert len(deformed) == 1
+    first_line = list(deformed[0].y)[:len(x0[0])]
+    np.testing.assert_allclose(np.asarray(first_line, float), x0[0] + s * u[0], rtol=1e-12)
+    assert list(deformed[0].y)[len(x0[0])] is None
     assert len(outline.x) > 4
-    # a bending mode stays a 3D surface of w
+    # in 3D too, an in-plane mode is drawn from above
+    assert not any(isinstance(t, go.Surface) for t in mode_figure(jet, k, "3d").data)
+    # a bending mode: a plan-view map of w by default, a 3D surface of w on request
     b = next(i for i, lab in enumerate(m["labels"]) if "bending" in lab)
-    assert any(isinstance(t, go.Surface) for t in mode_figure(jet, b).data)
+    assert [t.type for t in mode_figure(jet, b).data][0] == "heatmap"
+    assert any(isinstance(t, go.Surface) for t in mode_figure(jet, b, "3d").data)
+
+
+def test_the_plan_view_draws_w_and_its_nodal_lines(jet):
+    """The plan view's heatmap is w / max|w| on [-1, 1]; its dotted nodal lines are where the
+    engine's w changes sign: every point of them lies on a grid-cell edge whose end values
+    have opposite signs, at the linear-interpolation zero (to 1e-9 in)."""
+    m = jet["modes"]
+    k = next(i for i, lab in enumerate(m["labels"]) if "bending" in lab and "2nd" in lab) \
+        if any("2nd" in lab and "bending" in lab for lab in m["labels"]) else 1
+    fig = mode_figure(jet, k)
+    heat = fig.data[0]
+    assert heat.zmin == -1 and heat.zmax == 1 and heat.colorbar.title.text == "w / max|w|"
+    nodal = next(t for t in fig.data if t.name == "nodal line (w = 0)")
+    X = np.asarray(jet["grid"]["x"][0], float)
+    Y = np.asarray(jet["grid"]["y"][0], float)
+    W = np.asarray(m["shapes"][k][0], float)
+    pts = [(x, y) for y, x in zip(nodal.x, nodal.y) if x is not None]
+    assert pts, "a mode above the first has a nodal line"
+    edges = []
+    ny, nx = W.shape
+    for i in range(ny):
+        for j in range(nx):
+            for di, dj in ((0, 1), (1, 0)):
+                if i + di < ny and j + dj < nx and (W[i, j] >= 0) != (W[i + di, j + dj] >= 0):
+                    t = W[i, j] / (W[i, j] - W[i + di, j + dj])
+                    edges.append((X[i, j] + t * (X[i + di, j + dj] - X[i, j]),
+                                  Y[i, j] + t * (Y[i + di, j + dj] - Y[i, j])))
+    edges = np.asarray(edges)
+    for x, y in pts:
+        assert np.min(np.hypot(edges[:, 0] - x, edges[:, 1] - y)) < 1e-9
+
+
+def test_zero_contour_of_a_linear_field_is_a_straight_line():
+    """w = x - 0.37 on a 5 x 7 grid: the zero line is x = 0.37 exactly, one piece per cell row;
+    w = (x - 0.5)(y - 1.03) (a saddle): two lines, x = 0.5 and y = 1.03."""
+    from app.wing_figures.result_grid import zero_contour
+
+    X, Y = np.meshgrid(np.linspace(0, 1, 5), np.linspace(0, 2, 7))
+    xs, ys = zero_contour([(X, Y, X - 0.37)])
+    pts = [x for x in xs if x is not None]
+    assert len(pts) == 2 * 6 and np.allclose(pts, 0.37, atol=1e-12)
+    xs, ys = zero_contour([(X, Y, (X - 0.5) * (Y - 1.03))])
+    pts = np.array([(x, y) for x, y in zip(xs, ys) if x is not None])
+    on_lines = np.isclose(pts[:, 0], 0.5, atol=1e-9) | np.isclose(pts[:, 1], 1.03, atol=1e-9)
+    assert on_lines.all() and np.isclose(pts[:, 0], 0.5).any() and np.isclose(pts[:, 1], 1.03).any()
