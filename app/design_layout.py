@@ -12,7 +12,7 @@ airspeeds in ft/s); the member caps and webs are in in.
 Stable element ids (tests and docs rely on them): ``design-semispan``,
 ``design-semispan-input``, ``design-sweep``, ``design-sweep-input``, ``design-nspars``,
 ``design-nribs``, ``design-preset``, ``design-order``, ``design-error``,
-``design-planform-fig``, ``design-mode-fig``, ``design-mode-select``,
+``design-planform-fig``, ``design-mode-fig``, ``design-mode-select``, ``design-mode-view``,
 ``design-weight-fig``, ``design-static-fig``, ``design-modes-table``, ``design-save``,
 ``design-upload``, ``design-share-url``, ``design-status``, ``design-mach``,
 ``design-aeroelastic``, ``design-lift-fig``, ``design-margin-fig``, ``design-margin-case``,
@@ -45,6 +45,10 @@ from app.wing_figures import style
 #: the element whose ``value`` carries each input (the typed entry for slider fields)
 VALUE_IDS: dict[str, str] = {f.key: f.input_id for f in fields.FIELDS}
 VALUE_IDS.update({k: f"design-{k}" for k in fields.TEXT_KEYS + fields.TOGGLE_KEYS + fields.CHOICE_KEYS})
+
+#: the mode figure's views (:data:`app.wing_figures.modes.MODE_VIEWS`): a plan-view map of w
+#: (the default: drawn in a fraction of the 3D surface's time) or the 3D surface
+MODE_VIEW_OPTIONS = [{"label": "Plan view", "value": "plan"}, {"label": "3D", "value": "3d"}]
 
 GRAPHS = {  # graph id -> (card title, file name of the exported image)
     "design-planform-fig": ("Planform, spars, ribs and tow paths", "planform"),
@@ -453,7 +457,9 @@ def results(message: str | None = None) -> html.Div:
             _graph_card("design-mode-fig", html.Div(className="mode-picker-row", children=[
                 html.Span("Mode", className="mode-picker-label"),
                 dcc.RadioItems(id="design-mode-select", options=[], value=0, inline=True,
-                               className="mode-picker")])),
+                               className="mode-picker"),
+                dcc.RadioItems(id="design-mode-view", options=MODE_VIEW_OPTIONS, value=MODE_VIEW_OPTIONS[0]["value"],
+                               inline=True, className="mode-picker mode-view-picker")])),
             _card("Natural frequencies", html.Div(id="design-modes-wrap", children=html.Table(
                 id="design-modes-table-empty", className="results-table", children=[
                     html.Thead(html.Tr([html.Th(h) for h in MODES_HEAD])),
@@ -475,8 +481,11 @@ def results(message: str | None = None) -> html.Div:
         _graph_card("design-flutter-vg-fig", class_name="flutter-card"),
         _graph_card("design-flutter-vf-fig", class_name="flutter-card",
                     below=html.Div(id="design-flutter-caption", className=FLUTTER_CAPTION)),
+        # the summary's text is replaced on every solve; its button stays (a new button would
+        # fire its callback on insertion)
         html.Div(id="design-governing", className="summary governing-summary", role="status", children=[
-            html.Button("Show it", id="design-governing-show", n_clicks=0, hidden=True)]),
+            html.Span(id="design-governing-body", className="governing-body"),
+            html.Button("Show it", id="design-governing-show", n_clicks=0, hidden=True, className="btn small")]),
         html.Div(className="margin-case-row", children=[
             html.Span("Margins for load case", className="mode-picker-label"),
             dcc.Dropdown(id="design-margin-case", options=[], value=None, clearable=False,

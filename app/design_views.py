@@ -199,9 +199,10 @@ def governing_text(g: dict) -> str:
 
 
 def governing_box(result: dict) -> list:
-    """The governing-margin summary above the margin views: the lowest margin over every load
-    case, skin, layer, strain and buckling, where it is, and a button that shows that view;
-    failing (below zero) in red.  [] without margins."""
+    """The governing-margin summary above the margin views (``design-governing-body``): the
+    lowest margin over every load case, skin, layer, strain and buckling, and where it is;
+    failing (below zero) in red.  [] without margins (the page then hides the summary and its
+    "Show it" button)."""
     g = (result.get("margins") or {}).get("governing")
     if not g:
         return []
@@ -209,8 +210,7 @@ def governing_box(result: dict) -> list:
     return [html.Strong("Governing margin: "),
             html.Span(governing_text(g), id="design-governing-text",
                       className="margin-fail" if fails else "margin-ok"),
-            html.Span(" (fails)" if fails else " (holds)", className="margin-fail" if fails else "hint"),
-            html.Button("Show it", id="design-governing-show", n_clicks=0, className="btn small")]
+            html.Span(" (fails)" if fails else " (holds)", className="margin-fail" if fails else "hint")]
 
 
 def sentence(message: str) -> str:

@@ -225,7 +225,8 @@ _VALUES = {k: Input(i, "value") for k, i in VALUE_IDS.items()}
         c_value=Output("design-static-case", "value"),
         mc_options=Output("design-margin-case", "options"),
         mc_value=Output("design-margin-case", "value"),
-        governing=Output("design-governing", "children"),
+        governing=Output("design-governing-body", "children"),
+        governing_off=Output("design-governing-show", "hidden"),
         b_skin=Output("design-buckling-skin", "value"),
         history=Output("design-history", "data"),
         undo_off=Output("design-undo", "disabled"),
@@ -246,7 +247,8 @@ def run_design(values, template, m_value, c_value, mc_value=None, history=None):
     history (``design-history``)."""
     keep = {k: no_update for k in ("current", "status", "warnings", "share", "table", "m_options",
                                    "m_value", "c_options", "c_value", "mc_options", "mc_value",
-                                   "governing", "b_skin", "history", "undo_off", "redo_off")}
+                                   "governing", "governing_off", "b_skin", "history", "undo_off",
+                                   "redo_off")}
     try:
         design = builder.build_design(values, template)
         result, from_cache = run_with_info(design)
@@ -259,20 +261,24 @@ def run_design(values, template, m_value, c_value, mc_value=None, history=None):
         return {**keep, "error": error_box("The engine failed: ", f"{type(exc).__name__}: {exc}"),
                 "error_hidden": False}
     n_modes, cases = _n_modes(result), _static_cases(result)
-    m_value = validate.index(m_value, n_modes)
-    c_value = validate.index(c_value, len(cases))
+    # a menu value is sent only when it changes: a value sent makes the views redraw
+    m_value = _changed(m_value, validate.index(m_value, n_modes))
+    c_value = _changed(c_value, validate.index(c_value, len(cases)))
     mc_options = margin_case_options(result)
     names = [o["name"] for o in mc_options]
     b_skin = no_update
     if not (isinstance(mc_value, str) and mc_value in names):
         mc_value = names[margins.critical_case(result)] if names else None
         b_skin = _governing_skin(result, mc_value)
+    else:
+        mc_value = no_update
     history = design_history.record(history, design, result.get("hash"))
+    governing = design_views.governing_box(result)
     _keep_for_session(design)
     return dict(
         history=history,
         undo_off=not design_history.can_undo(history), redo_off=not design_history.can_redo(history),
-        governing=design_views.governing_box(result), b_skin=b_skin,
+        governing=governing, governing_off=not governing, b_skin=b_skin,
         current={"design": design, "hash": result.get("hash")},
         error=None, error_hidden=True,
         status=status(result, from_cache, design), warnings=design_views.warnings_box(result),
@@ -284,6 +290,11 @@ def run_design(values, template, m_value, c_value, mc_value=None, history=None):
         mc_options=[{"label": o["label"], "value": o["name"]} for o in mc_options],
         mc_value=mc_value,
     )
+
+
+def _changed(old, new):
+    """``new``, or ``no_update`` when it equals ``old`` (a menu value not sent again)."""
+    return no_update if new == old and type(new) is type(old) else new
 
 
 @callback(
@@ -364,72 +375,6 @@ def _path_dict(path):
     return None if not path else {"theta0": path[0], "theta1": path[1]}
 
 
-@callback(Output("design-mode-fig", "figure"),
-          Input("design-current", "data"), Input("design-mode-select", "value"))
-
-
-def draw_mode(current, index):
-    result, msg = _result_of(current)
-    if not result:
-        return figures.empty_figure(msg)
-    index = validate.index(index, _n_modes(result))
-    return _figure(result, "mode", (index,), lambda: modes.mode_figure(result, index))
-
-
-@callback(Output("design-weight-fig", "figure"), Input("design-current", "data"))
-def draw_weight(current):
-    result, msg = _result_of(current)
-    if not result:
-        return figures.empty_figure(msg)
-    return _figure(result, "weight", (), lambda: weight.weight_figure(result))
-
-
-@callback(Output("design-skins-layer", "options"), Output("design-skins-layer", "value"),
-          Input("design-current", "data"), State("design-skins-layer", "value"))
-def skins_layers(current, layer):
-    """The upper skin's layers (their fibre paths) for the skin maps."""
-    result, _msg = _result_of(current)
-    layers = (((result or {}).get("skins") or {}).get("upper") or {}).get("layers") or []
-    options = [{"label": ly.get("name", f"layer {i + 1}").replace("upper ", "", 1), "value": i}
-               for i, ly in enumerate(layers)]
-    return options, validate.index(layer, len(layers))
-
-
-@callback(Output("design-skins-fig", "figure"), Input("design-current", "data"),
-          Input("design-skins-view", "value"), Input("design-skins-layer", "value"))
-def draw_skins(current, view, layer):
-    result, msg = _result_of(current)
-    if not result:
-        return figures.empty_figure(msg)
-    view = validate.picked(view, skins.SKIN_VIEWS, skins.SKIN_VIEWS[0])
-    n = len((((result.get("skins") or {}).get("upper")) or {}).get("layers") or [])
-    layer = validate.index(layer, n) if n else 0
-    return _figure(result, "skins", (view, layer), lambda: skins.skin_map_figure(result, view, layer))
-
-
-@callback(Output("design-static-fig", "figure"), Output("design-tip", "children"),
-          Input("design-current", "data"), Input("design-static-case", "value"))
-
-
-def draw_static(current, index):
-    result, msg = _result_of(current)
-    if not result:
-        return figures.empty_figure(msg), []
-    cases = _static_cases(result)
-    index = validate.index(index, len(cases))
-    tip = []
-    if cases:
-        c = cases[index]
-        t = c.get("tip") or {}
-        tip = [stat("Tip deflection, LE", f"{fmt(t.get('w_le'))} in", "w at the tip leading edge",
-                     "design-tip-wle"),
-               stat("Tip deflection, TE", f"{fmt(t.get('w_te'))} in", "w at the tip trailing edge",
-                     "design-tip-wte"),
-               stat("Tip twist", f"{fmt(t.get('twist_deg'), 3)}°", "nose up positive",
-                     "design-tip-twist")]
-    return _figure(result, "static", (index,), lambda: static.static_figure(result, index)), tip
-
-
 def _governing_skin(result: dict, case_name) -> str:
     """The skin whose panel governs buckling in the named margin case (the buckling view's
     default), else the upper skin."""
@@ -478,32 +423,62 @@ def _layer_index(case: dict, layer) -> int:
     return validate.index(layer, len(layers), margins.critical_layer(case))
 
 
-@callback(Output("design-lift-fig", "figure"), Output("design-lift-caption", "children"),
-          Input("design-current", "data"))
+# ---- the result's views: one callback draws every figure of a solved design (one request,
+# one reading of the result, one redraw of the page), and a menu redraws only its own figure
+
+def mode_view(result: dict, index, view) -> dict:
+    """The mode figure: mode ``index`` in plan view (w / max|w| map, the default) or 3D."""
+    index = validate.index(index, _n_modes(result))
+    view = validate.picked(view, modes.MODE_VIEWS, modes.MODE_VIEWS[0])
+    return _figure(result, "mode", (index, view), lambda: modes.mode_figure(result, index, view))
 
 
-def draw_lift(current):
-    result, msg = _result_of(current)
-    if not result:
-        return figures.empty_figure(msg), []
+def weight_view(result: dict) -> dict:
+    return _figure(result, "weight", (), lambda: weight.weight_figure(result))
+
+
+def skin_layer_menu(result: dict, layer) -> tuple[list, int]:
+    """The upper skin's layers (their fibre paths) for the skin maps: (options, value)."""
+    layers = (((result or {}).get("skins") or {}).get("upper") or {}).get("layers") or []
+    options = [{"label": ly.get("name", f"layer {i + 1}").replace("upper ", "", 1), "value": i}
+               for i, ly in enumerate(layers)]
+    return options, validate.index(layer, len(layers))
+
+
+def skins_view(result: dict, view, layer) -> dict:
+    view = validate.picked(view, skins.SKIN_VIEWS, skins.SKIN_VIEWS[0])
+    n = len((((result.get("skins") or {}).get("upper")) or {}).get("layers") or [])
+    layer = validate.index(layer, n) if n else 0
+    return _figure(result, "skins", (view, layer), lambda: skins.skin_map_figure(result, view, layer))
+
+
+def static_view(result: dict, index) -> tuple[dict, list]:
+    """The static deflection map of load case ``index`` and the tip's numbers."""
+    cases = _static_cases(result)
+    index = validate.index(index, len(cases))
+    tip = []
+    if cases:
+        t = cases[index].get("tip") or {}
+        tip = [stat("Tip deflection, LE", f"{fmt(t.get('w_le'))} in", "w at the tip leading edge",
+                    "design-tip-wle"),
+               stat("Tip deflection, TE", f"{fmt(t.get('w_te'))} in", "w at the tip trailing edge",
+                    "design-tip-wte"),
+               stat("Tip twist", f"{fmt(t.get('twist_deg'), 3)}°", "nose up positive",
+                    "design-tip-twist")]
+    return _figure(result, "static", (index,), lambda: static.static_figure(result, index)), tip
+
+
+def lift_view(result: dict) -> tuple[dict, list]:
     return _figure(result, "lift", (), lambda: lift.lift_figure(result)), lift_caption(result)
 
 
-@callback(Output("design-flutter-vg-fig", "figure"), Output("design-flutter-vf-fig", "figure"),
-          Output("design-flutter-caption", "children"), Output("design-flutter-caption", "className"),
-          Input("design-current", "data"), State("design-flutter-caption", "className"))
-
-
-def draw_flutter(current, shown=None):
-    """V-g and V-f of the result's flutter sweep (cached by the result's hash), its caption.
-    Without a flutter result the "Flutter off" figures are drawn once (the caption's class
-    says they are shown), so a design change with flutter off redraws nothing here."""
-    result, msg = _result_of(current)
-    if not result:
-        return figures.empty_figure(msg), figures.empty_figure(msg), [], FLUTTER_CAPTION
+def flutter_view(result: dict, shown=None) -> tuple:
+    """V-g and V-f of the result's flutter sweep (cached by the result's hash), its caption
+    and the caption's class.  Without a flutter result the "Flutter off" figures, unless the
+    caption's class says they are shown already (then four ``no_update``)."""
     if flutter.flutter_block(result) is None:
         if shown == FLUTTER_CAPTION_OFF:
-            raise dash.exceptions.PreventUpdate
+            return no_update, no_update, no_update, no_update
         off = figures.empty_figure(flutter.OFF)
         return off, off, flutter_caption(result), FLUTTER_CAPTION_OFF
     return (_figure(result, "flutter-vg", (), lambda: flutter.vg_figure(result)),
@@ -511,13 +486,19 @@ def draw_flutter(current, shown=None):
             FLUTTER_CAPTION)
 
 
-@callback(Output("design-margin-layer", "options"), Output("design-margin-layer", "value"),
-          Input("design-current", "data"), Input("design-margin-case", "value"),
-          State("design-margin-layer", "value"))
+def draw_flutter(current, shown=None):
+    """:func:`flutter_view` of the current-design store (empty figures without a result)."""
+    result, msg = _result_of(current)
+    if not result:
+        return figures.empty_figure(msg), figures.empty_figure(msg), [], FLUTTER_CAPTION
+    out = flutter_view(result, shown)
+    if out[0] is no_update:
+        raise dash.exceptions.PreventUpdate
+    return out
 
 
-def margin_layers(current, case, layer):
-    result, _msg = _result_of(current)
+def margin_layer_menu(result: dict, case, layer) -> tuple[list, int | None]:
+    """The strain layers of the margin case picked: (options with their minimum, value)."""
     cases = ((result or {}).get("margins") or {}).get("cases") or []
     if not cases:
         return [], None
@@ -528,15 +509,7 @@ def margin_layers(current, case, layer):
     return options, _layer_index(c, layer)
 
 
-@callback(Output("design-margin-fig", "figure"),
-          Input("design-current", "data"), Input("design-margin-case", "value"),
-          Input("design-margin-layer", "value"))
-
-
-def draw_margin(current, case, layer):
-    result, msg = _result_of(current)
-    if not result:
-        return figures.empty_figure(msg)
+def margin_view(result: dict, case, layer) -> dict:
     k = _case_index(result, case)
     cases = ((result.get("margins") or {}).get("cases")) or []
     layer = _layer_index(cases[k], layer) if cases else 0
@@ -544,21 +517,95 @@ def draw_margin(current, case, layer):
                    lambda: margins.strain_margin_figure(result, k, layer))
 
 
-@callback(Output("design-buckling-fig", "figure"),
-          Input("design-current", "data"), Input("design-margin-case", "value"),
-          Input("design-buckling-skin", "value"))
-
-
-def draw_buckling(current, case, skin):
-    result, msg = _result_of(current)
-    if not result:
-        return figures.empty_figure(msg)
+def buckling_view(result: dict, case, skin) -> dict:
     k = _case_index(result, case)
     skin = validate.picked(skin, BUCKLING_SKINS, BUCKLING_SKINS[0])
     return _figure(result, "buckling", (k, skin), lambda: margins.buckling_figure(result, k, skin))
 
 
-# ---- loading designs: presets and files (the shared link is read by layout())
+@callback(Output("design-skins-layer", "options"), Output("design-skins-layer", "value"),
+          Input("design-current", "data"), State("design-skins-layer", "options"),
+          State("design-skins-layer", "value"))
+def skins_layers(current, options, layer):
+    """The skin maps' layer menu; unchanged options and value are not sent again (a value
+    sent redraws the skin maps)."""
+    result, _msg = _result_of(current)
+    new_options, value = skin_layer_menu(result, layer)
+    return (no_update if new_options == options else new_options), _changed(layer, value)
+
+
+@callback(Output("design-margin-layer", "options"), Output("design-margin-layer", "value"),
+          Input("design-current", "data"), Input("design-margin-case", "value"),
+          State("design-margin-layer", "options"), State("design-margin-layer", "value"))
+def margin_layers(current, case, options, layer):
+    """The strain-margin layer menu of the margin case picked (as :func:`skins_layers`)."""
+    result, _msg = _result_of(current)
+    new_options, value = margin_layer_menu(result, case, layer)
+    return (no_update if new_options == options else new_options), _changed(layer, value)
+
+
+_VIEW_OUTPUTS = dict(
+    mode=Output("design-mode-fig", "figure"),
+    weight=Output("design-weight-fig", "figure"),
+    skins=Output("design-skins-fig", "figure"),
+    static=Output("design-static-fig", "figure"), tip=Output("design-tip", "children"),
+    lift=Output("design-lift-fig", "figure"), lift_caption=Output("design-lift-caption", "children"),
+    vg=Output("design-flutter-vg-fig", "figure"), vf=Output("design-flutter-vf-fig", "figure"),
+    f_caption=Output("design-flutter-caption", "children"),
+    f_class=Output("design-flutter-caption", "className"),
+    margin=Output("design-margin-fig", "figure"),
+    buckling=Output("design-buckling-fig", "figure"),
+)
+
+
+@callback(
+    output=_VIEW_OUTPUTS,
+    inputs=dict(current=Input("design-current", "data"),
+                mode=Input("design-mode-select", "value"), m_view=Input("design-mode-view", "value"),
+                s_view=Input("design-skins-view", "value"), case=Input("design-static-case", "value"),
+                m_case=Input("design-margin-case", "value"), b_skin=Input("design-buckling-skin", "value"),
+                # the layer menus are States: their callbacks (skins_layers, margin_layers) run
+                # beside this one, not before it; a layer picked redraws its map alone (below)
+                s_layer=State("design-skins-layer", "value"), m_layer=State("design-margin-layer", "value"),
+                f_class=State("design-flutter-caption", "className")),
+)
+def draw_views(current, mode, m_view, s_view, case, m_case, b_skin, s_layer=None, m_layer=None,
+               f_class=None):
+    """Every figure of the current design and its menus' choices, in one response (the figures
+    come from the figure cache).  Always all of them, for any trigger: Dash drops the answer of
+    a call overtaken by a newer one, so each call must be complete.  A figure sent again
+    unchanged costs the browser little (plotly's react finds nothing to redraw)."""
+    result, msg = _result_of(current)
+    if not result:
+        empty = figures.empty_figure(msg)
+        return {**{k: empty for k in ("mode", "weight", "skins", "static", "lift", "vg", "vf",
+                                      "margin", "buckling")},
+                "tip": [], "lift_caption": [], "f_caption": [], "f_class": FLUTTER_CAPTION}
+    out = {"mode": mode_view(result, mode, m_view), "weight": weight_view(result),
+           "skins": skins_view(result, s_view, s_layer), "margin": margin_view(result, m_case, m_layer),
+           "buckling": buckling_view(result, m_case, b_skin)}
+    out["static"], out["tip"] = static_view(result, case)
+    out["lift"], out["lift_caption"] = lift_view(result)
+    out["vg"], out["vf"], out["f_caption"], out["f_class"] = flutter_view(result, f_class)
+    return out
+
+
+@callback(Output("design-skins-fig", "figure", allow_duplicate=True), Input("design-skins-layer", "value"),
+          State("design-current", "data"), State("design-skins-view", "value"), prevent_initial_call=True)
+def draw_skins_layer(layer, current, view):
+    """The skin maps for the layer picked.  (A new design's maps come with :func:`draw_views`,
+    which clamps the layer as the menu does, so both draw the same maps.)"""
+    result, msg = _result_of(current)
+    return skins_view(result, view, layer) if result else figures.empty_figure(msg)
+
+
+@callback(Output("design-margin-fig", "figure", allow_duplicate=True), Input("design-margin-layer", "value"),
+          State("design-current", "data"), State("design-margin-case", "value"), prevent_initial_call=True)
+def draw_margin_layer(layer, current, case):
+    """The strain-margin map for the layer picked (as :func:`draw_skins_layer`)."""
+    result, msg = _result_of(current)
+    return margin_view(result, case, layer) if result else figures.empty_figure(msg)
+
 
 _LOAD_OUTPUTS = {k: Output(i, "value", allow_duplicate=True) for k, i in VALUE_IDS.items()}
 

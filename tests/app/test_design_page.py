@@ -260,8 +260,9 @@ def test_result_figures_carry_units_and_the_engine_numbers():
     assert any("tow paths" in n for n in names)
     assert fig.layout.xaxis.title.text == "y, spanwise (in)" and fig.layout.yaxis.scaleanchor == "x"
 
-    fig = modes.mode_figure(result, 1)
+    fig = modes.mode_figure(result, 1, "3d")
     assert fig.data[0].type == "surface"
+    assert modes.mode_figure(result, 1).data[0].type == "heatmap"    # the plan view, by default
     f2 = result["modes"]["frequencies_hz"][1]
     assert f"{f2:.4g} Hz" in fig.layout.title.text and result["modes"]["labels"][1] in fig.layout.title.text
 
@@ -518,7 +519,7 @@ def test_design_page_sliders_sweep_spars_and_timing(dash_duo, dash_app):
     assert _text(dash_duo, "#design-time").endswith(" s")
     assert not dash_duo.find_element("#design-error").is_displayed()
     assert _tip_le_x(dash_duo) == pytest.approx(192 * math.tan(math.radians(30)), abs=0.05)
-    assert (_plot(dash_duo, "design-mode-fig", "return g._fullData[0].type;") == "surface")
+    assert (_plot(dash_duo, "design-mode-fig", "return g._fullData[0].type;") == "heatmap")  # plan view
     assert "Hz" in _plot(dash_duo, "design-mode-fig", "return g.layout.title.text;")
     assert _plot(dash_duo, "design-static-fig", "return g._fullData[0].type;") == "heatmap"
     assert "lb" in _plot(dash_duo, "design-weight-fig", "return g.layout.title.text;")

@@ -5,22 +5,25 @@ written in the README").
 How it is measured (headless Chromium on this machine, the app's own server in a thread):
 
 * a *cached change* is a design the server has solved before (the engine result and the
-  figures come from the cache).  The clock starts in the page (``performance.now()``) just
-  before the change is handed to the page (Enter in the semispan's typed entry) and stops when ``#design-weight-total`` shows the new number ("numbers"), and at the
-  last ``plotly_afterplot`` of the page's figures within 3 s ("figures");
+  figures come from the cache).  The clock starts in the page (``performance.now()``) when the
+  Enter key that hands the change on goes down in the semispan's typed entry, and stops when
+  ``#design-weight-total`` shows the new number ("numbers"), and at the last
+  ``plotly_afterplot`` of the page's figures within 3 s ("figures");
 * the *first page load* is ``performance.timing`` navigation start to the moment the Design
   page shows its numbers and every figure, for a browser that has not seen the app (a new
   session), with the server's cache warm (another user solved the default design before).
 
-The issue's targets are NOT met on this 2-core machine (README "Speed in the browser"): a
-cached change shows its numbers in 0.24–0.43 s and its figures in 1.5 s, the Design page's
-first load takes 5 s (the other pages 0.3–1.1 s).  Most of it is the browser's own work:
-drawing the eight figures takes 2.5–3.5 s of Chromium's main thread in software rendering
-(the 3D mode surface alone 1.0–1.3 s, the skin maps 0.6–0.8 s), during which Dash dispatches
-nothing; the server answers each cached callback in 10–90 ms.  So these tests assert
-regression bounds, about twice what is measured, named as such (the other pages' first load
-meets the target on a quiet machine, and the test says whether it did); each run prints what it
-measured (``-s`` shows it).
+The issue's targets are NOT all met on this 2-core machine (README "Speed in the browser").
+Measured on a quiet machine: a cached change shows its numbers in 0.18-0.23 s (before this
+round of work 0.24-0.43 s) and all its figures in 0.65-0.90 s (1.5 s); the Design page's first
+load takes 3.3 s (5.2 s), the other pages 0.35-1.1 s.  What is left is the browser's own work:
+Dash's renderer spends about 75 ms between the key and the request (every one of the page's
+~450 components is checked on each store update) and about 60 ms from the answer to the new
+numbers on screen; drawing the nine figures takes 250-350 ms of Chromium's main thread in
+software rendering; the first load parses the 4.8 MB plotly.js (about 2 s).  The server answers
+each cached callback in 10-60 ms.  So these tests assert regression bounds, about three times
+what is measured quietly (the suite runs them beside other work), named as such; each run
+prints what it measured (``-s`` shows it).
 """
 from __future__ import annotations
 
@@ -31,8 +34,8 @@ import pytest
 
 #: the issue's targets (ms)
 NUMBERS_MS, FIGURES_MS, FIRST_LOAD_MS = 150.0, 500.0, 1500.0
-#: regression bounds where the targets are not met yet (ms): about twice the measured values
-NUMBERS_BOUND_MS, FIGURES_BOUND_MS, DESIGN_FIRST_LOAD_BOUND_MS = 1000.0, 4000.0, 12000.0
+#: regression bounds where the targets are not met yet (ms): about three times the quiet values
+NUMBERS_BOUND_MS, FIGURES_BOUND_MS, DESIGN_FIRST_LOAD_BOUND_MS = 700.0, 3000.0, 9000.0
 #: the other pages' first load meets FIRST_LOAD_MS on a quiet machine (0.3-1.1 s) but not under
 #: a parallel test run: their regression bound (ms)
 PAGE_FIRST_LOAD_BOUND_MS = 3000.0
@@ -40,6 +43,10 @@ PAGE_FIRST_LOAD_BOUND_MS = 3000.0
 _WATCH = """
 const before = (document.getElementById('design-weight-total') || {}).textContent;
 const lat = window._lat = {t0: performance.now(), num: null, figs: {}, before: before};
+// the clock starts when the key that hands the change on (Enter) goes down in the page, not
+// when the test asks the webdriver to press it (the webdriver's own 30-60 ms are not the app's)
+document.addEventListener('keydown', e => { if (e.key === 'Enter' && window._lat) window._lat.t0 = performance.now(); },
+                          {capture: true, once: true});
 for (const gd of document.querySelectorAll('.design-graph .js-plotly-plot')) {
   if (!gd._swHooked && gd.on) {
     gd.on('plotly_afterplot', () => { if (window._lat) window._lat.figs[gd.parentElement.id || 'g'] = performance.now(); });
