@@ -24,7 +24,7 @@ from __future__ import annotations
 import logging
 from typing import Any
 
-from dash import Input, Output, State, callback, dcc, html, no_update
+from dash import Input, Output, State, callback, clientside_callback, dcc, html, no_update
 
 from app import validate
 from app.cache import SESSION_COOKIE, cached_run, valid_session_id, working_design
@@ -142,12 +142,23 @@ def _prefill(name: str | None, current: Any, auto: Any):
 _D = ids("design")
 
 
-@callback(Output(_D["name"], "value"), Output(_D["auto"], "data"),
-          Input("design-current", "data"), State(_D["name"], "value"), State(_D["auto"], "data"))
-def _prefill_design(current, name, auto):
-    """The name box follows the solved design's name until the user types one."""
-    design = current.get("design") if isinstance(current, dict) else None
-    return _prefill(_design_name(design), name, auto)
+# The name box follows the solved design's name until the user types one (:func:`_prefill`,
+# in the browser: it needs nothing from the server, and a server round trip on every solve
+# costs the page's renderer about 20 ms).  The name is trimmed and cut at NAME_MAX_CHARS.
+clientside_callback(
+    f"""
+    function(current, name, auto) {{
+        const nu = window.dash_clientside.no_update;
+        const d = current && typeof current === 'object' ? current.design : null;
+        const raw = d && typeof d === 'object' && typeof d.name === 'string' ? d.name.trim() : '';
+        if (!raw) {{ return [nu, nu]; }}
+        const suggested = Array.from(raw).slice(0, {NAME_MAX_CHARS}).join('');
+        if (name === null || name === undefined || name === '' || name === auto) {{ return [suggested, suggested]; }}
+        return [nu, suggested];
+    }}
+    """,
+    Output(_D["name"], "value"), Output(_D["auto"], "data"),
+    Input("design-current", "data"), State(_D["name"], "value"), State(_D["auto"], "data"))
 
 
 @callback(Output(_D["status"], "children"), Output(_D["status"], "className"),

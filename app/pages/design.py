@@ -231,24 +231,30 @@ _VALUES = {k: Input(i, "value") for k, i in VALUE_IDS.items()}
         history=Output("design-history", "data"),
         undo_off=Output("design-undo", "disabled"),
         redo_off=Output("design-redo", "disabled"),
+        s_options=Output("design-skins-layer", "options"), s_layer=Output("design-skins-layer", "value"),
+        ml_options=Output("design-margin-layer", "options"), ml_layer=Output("design-margin-layer", "value"),
     ),
     inputs=dict(values=_VALUES, template=Input("design-template", "data"),
                 m_value=State("design-mode-select", "value"),
                 c_value=State("design-static-case", "value"),
                 mc_value=State("design-margin-case", "value"),
-                history=State("design-history", "data")),
+                history=State("design-history", "data"),
+                menus=dict(s_options=State("design-skins-layer", "options"),
+                           s_layer=State("design-skins-layer", "value"),
+                           ml_options=State("design-margin-layer", "options"),
+                           ml_layer=State("design-margin-layer", "value"))),
     running=[(Output("design-status", "className"), "summary busy", "summary")],
 )
 
 
-def run_design(values, template, m_value, c_value, mc_value=None, history=None):
+def run_design(values, template, m_value, c_value, mc_value=None, history=None, menus=None):
     """Build the design from the inputs, solve it through the cache, fill the tables; keep
     the design for the browser session (``app.cache.keep_working_design``) and in the undo
     history (``design-history``)."""
     keep = {k: no_update for k in ("current", "status", "warnings", "share", "table", "m_options",
                                    "m_value", "c_options", "c_value", "mc_options", "mc_value",
                                    "governing", "governing_off", "b_skin", "history", "undo_off",
-                                   "redo_off")}
+                                   "redo_off", "s_options", "s_layer", "ml_options", "ml_layer")}
     try:
         design = builder.build_design(values, template)
         result, from_cache = run_with_info(design)
@@ -267,18 +273,25 @@ def run_design(values, template, m_value, c_value, mc_value=None, history=None):
     mc_options = margin_case_options(result)
     names = [o["name"] for o in mc_options]
     b_skin = no_update
+    case_name = mc_value                  # the margin case shown
     if not (isinstance(mc_value, str) and mc_value in names):
-        mc_value = names[margins.critical_case(result)] if names else None
+        case_name = mc_value = names[margins.critical_case(result)] if names else None
         b_skin = _governing_skin(result, mc_value)
     else:
         mc_value = no_update
     history = design_history.record(history, design, result.get("hash"))
     governing = design_views.governing_box(result)
+    # the layer menus of the skin and strain-margin maps (with the result: no callback of their
+    # own, which would make the page wait for one more round trip)
+    menus = menus if isinstance(menus, dict) else {}
+    s_options, s_layer = _menu_update(menus, "s", skin_layer_menu(result, menus.get("s_layer")))
+    ml_options, ml_layer = _menu_update(menus, "ml", margin_layer_menu(result, case_name, menus.get("ml_layer")))
     _keep_for_session(design)
     return dict(
         history=history,
         undo_off=not design_history.can_undo(history), redo_off=not design_history.can_redo(history),
         governing=governing, governing_off=not governing, b_skin=b_skin,
+        s_options=s_options, s_layer=s_layer, ml_options=ml_options, ml_layer=ml_layer,
         current={"design": design, "hash": result.get("hash")},
         error=None, error_hidden=True,
         status=status(result, from_cache, design), warnings=design_views.warnings_box(result),
@@ -290,6 +303,13 @@ def run_design(values, template, m_value, c_value, mc_value=None, history=None):
         mc_options=[{"label": o["label"], "value": o["name"]} for o in mc_options],
         mc_value=mc_value,
     )
+
+
+def _menu_update(menus: dict, prefix: str, menu: tuple) -> tuple:
+    """(options, value) of a menu for Dash: each ``no_update`` where it equals the browser's."""
+    options, value = menu
+    return ((no_update if options == menus.get(f"{prefix}_options") else options),
+            _changed(menus.get(f"{prefix}_layer"), value))
 
 
 def _changed(old, new):
@@ -523,25 +543,16 @@ def buckling_view(result: dict, case, skin) -> dict:
     return _figure(result, "buckling", (k, skin), lambda: margins.buckling_figure(result, k, skin))
 
 
-@callback(Output("design-skins-layer", "options"), Output("design-skins-layer", "value"),
-          Input("design-current", "data"), State("design-skins-layer", "options"),
-          State("design-skins-layer", "value"))
-def skins_layers(current, options, layer):
-    """The skin maps' layer menu; unchanged options and value are not sent again (a value
-    sent redraws the skin maps)."""
+@callback(Output("design-margin-layer", "options", allow_duplicate=True),
+          Output("design-margin-layer", "value", allow_duplicate=True),
+          Input("design-margin-case", "value"), State("design-current", "data"),
+          State("design-margin-layer", "options"), State("design-margin-layer", "value"),
+          prevent_initial_call=True)
+def margin_layers(case, current, options, layer):
+    """The strain-margin layer menu of the margin case picked (a new result's menu comes with
+    :func:`run_design`); unchanged options and value are not sent again."""
     result, _msg = _result_of(current)
-    new_options, value = skin_layer_menu(result, layer)
-    return (no_update if new_options == options else new_options), _changed(layer, value)
-
-
-@callback(Output("design-margin-layer", "options"), Output("design-margin-layer", "value"),
-          Input("design-current", "data"), Input("design-margin-case", "value"),
-          State("design-margin-layer", "options"), State("design-margin-layer", "value"))
-def margin_layers(current, case, options, layer):
-    """The strain-margin layer menu of the margin case picked (as :func:`skins_layers`)."""
-    result, _msg = _result_of(current)
-    new_options, value = margin_layer_menu(result, case, layer)
-    return (no_update if new_options == options else new_options), _changed(layer, value)
+    return _menu_update({"ml_options": options, "ml_layer": layer}, "ml", margin_layer_menu(result, case, layer))
 
 
 _VIEW_OUTPUTS = dict(

@@ -61,6 +61,29 @@ for (const gd of document.querySelectorAll('.design-graph .js-plotly-plot')) {
 """
 
 
+_ALL_DRAWN = """
+const gs = [...document.querySelectorAll('.design-graph .js-plotly-plot')];
+return gs.length >= 10 && gs.every(g => g._fullLayout && g.layout &&
+    !(g.layout.annotations || []).some(a => a.text === 'Solving…'));
+"""
+
+_COUNT_REQUESTS = """
+if (!window._swFetchHooked) {
+  window._swFetchHooked = true;
+  const of = window.fetch;
+  window.fetch = function(url, opts) {
+    if (String(url).includes('_dash-update-component') && window._swRequests) {
+      let out = '';
+      try { out = JSON.parse(opts.body).output; } catch (e) {}
+      window._swRequests.push(out);
+    }
+    return of.apply(this, arguments);
+  };
+}
+window._swRequests = [];
+"""
+
+
 def _measure(dash_duo, act) -> tuple[float, float]:
     """(numbers ms, figures ms) of one change made by ``act()``: the figures' time is the last
     ``plotly_afterplot``, once none has come for 1.5 s."""
@@ -145,8 +168,8 @@ def test_the_first_page_load_is_quick(dash_duo, dash_app):
         ready = {"/design": "#design-weight-total", "/": ".page.home", "/optimise": "#opt-run",
                  "/trades": "#trade-run", "/verify": "#verify-run", "/panel": "#panel-freq-table tbody tr"}[path]
         dash_duo.wait_for_element(ready, timeout=30)
-        if path == "/design":
-            until(lambda: len(dash_duo.find_elements(".design-graph .js-plotly-plot .main-svg")) >= 4, timeout=30)
+        if path == "/design":     # every figure drawn from the result (none still "Solving…")
+            until(lambda: dash_duo.driver.execute_script(_ALL_DRAWN), timeout=30)
         ms = dash_duo.driver.execute_script("return performance.now();")
         loads.append((path, ms))
     print("\nfirst page load (navigation start to content): "
@@ -155,3 +178,36 @@ def test_the_first_page_load_is_quick(dash_duo, dash_app):
     print(f"the other pages {'meet' if met else 'do not meet'} the {FIRST_LOAD_MS:.0f} ms target on this run")
     assert max(ms for p, ms in loads if p != "/design") <= PAGE_FIRST_LOAD_BOUND_MS, loads
     assert dict(loads)["/design"] <= DESIGN_FIRST_LOAD_BOUND_MS, loads   # target FIRST_LOAD_MS: not met
+
+
+@pytest.mark.browser
+def test_a_change_draws_its_figures_from_one_response(dash_duo, dash_app):
+    """The structure the numbers above rest on: a cached design change costs the page four
+    server callbacks -- the solve (numbers, tables, menus), the geometry, the planform, and one
+    that carries every other figure -- not one callback per figure in two waves (ten before
+    this round of work, which the browser handled one after another)."""
+    dash_duo.driver.set_window_size(1600, 1000)
+    dash_duo.start_server(dash_app)
+    dash_duo.wait_for_page(url=f"{dash_duo.server_url}/design", timeout=20)
+    dash_duo.wait_for_element("#design-weight-total", timeout=60)
+    time.sleep(2.0)
+    base = dash_duo.find_element("#design-semispan-input").get_attribute("value")
+    w0 = dash_duo.find_element("#design-weight-total").text
+    _typed(dash_duo, "#design-semispan-input", str(float(base) + 6))()
+    _settle(dash_duo, w0)
+    w1 = dash_duo.find_element("#design-weight-total").text
+    _typed(dash_duo, "#design-semispan-input", base)()
+    _settle(dash_duo, w1)
+    dash_duo.driver.execute_script(_COUNT_REQUESTS)
+    w2 = dash_duo.find_element("#design-weight-total").text
+    _typed(dash_duo, "#design-semispan-input", str(float(base) + 6))()      # cached now
+    _settle(dash_duo, w2)
+    requests = dash_duo.driver.execute_script("return window._swRequests;")
+    print("\nrequests of a cached change:", requests)
+    views = [r for r in requests if "design-mode-fig.figure" in r]
+    assert len(views) == 1, requests
+    for fig in ("design-weight-fig", "design-static-fig", "design-skins-fig", "design-margin-fig",
+                "design-buckling-fig", "design-lift-fig"):
+        assert f"{fig}.figure" in views[0], (fig, views[0])
+    assert len(requests) <= 4, requests
+    assert dash_duo.driver.execute_script(_ALL_DRAWN)

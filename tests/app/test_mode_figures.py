@@ -98,3 +98,32 @@ def test_zero_contour_of_a_linear_field_is_a_straight_line():
     pts = np.array([(x, y) for x, y in zip(xs, ys) if x is not None])
     on_lines = np.isclose(pts[:, 0], 0.5, atol=1e-9) | np.isclose(pts[:, 1], 1.03, atol=1e-9)
     assert on_lines.all() and np.isclose(pts[:, 0], 0.5).any() and np.isclose(pts[:, 1], 1.03).any()
+
+
+@pytest.mark.browser
+def test_the_design_page_shows_the_plan_view_and_3d_on_request(dash_duo, dash_app):
+    """The Design page's mode figure: the plan-view map with its nodal-line trace by default;
+    "3D" on the view menu draws the 3D surface of the same mode; "Plan view" goes back."""
+    from dash.testing.wait import until
+
+    dash_duo.driver.set_window_size(1600, 1000)
+    dash_duo.start_server(dash_app)
+    dash_duo.wait_for_page(url=f"{dash_duo.server_url}/design", timeout=20)
+    js = ("const g = document.querySelector('#design-mode-fig .js-plotly-plot');"
+          "return g && g._fullData ? g._fullData.map(t => t.type + ':' + (t.name || '')) : null;")
+
+    def types():
+        return dash_duo.driver.execute_script(js) or []
+
+    until(lambda: types() and types()[0].startswith("heatmap"), timeout=60, msg="no plan-view mode map")
+    assert any(t.startswith("scatter:nodal line") for t in types()), types()
+    title = dash_duo.driver.execute_script(
+        "return document.querySelector('#design-mode-fig .js-plotly-plot').layout.title.text;")
+    assert "Hz" in title
+    dash_duo.find_element("#design-mode-view label:nth-child(2)").click()        # 3D
+    until(lambda: types() and types()[0].startswith("surface"), timeout=30, msg="no 3D surface")
+    assert dash_duo.driver.execute_script(
+        "return document.querySelector('#design-mode-fig .js-plotly-plot').layout.title.text;").split("<br>")[0] \
+        == title.split("<br>")[0]
+    dash_duo.find_element("#design-mode-view label:nth-child(1)").click()        # back to the plan view
+    until(lambda: types() and types()[0].startswith("heatmap"), timeout=30, msg="no plan view again")
