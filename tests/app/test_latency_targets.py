@@ -124,22 +124,28 @@ def _settle(dash_duo, text_before):
     time.sleep(1.5)
 
 
-@pytest.mark.browser
-def test_a_cached_change_updates_numbers_and_figures_in_time(dash_duo, dash_app):
+def _design_page_with_two_cached(dash_duo, dash_app, step: float) -> tuple[str, str]:
+    """The Design page at 1600 x 1000 with the semispan's preset value and that value + ``step``
+    both solved once (the server's cache holds them): (preset value, other value), the page
+    showing the preset value."""
     dash_duo.driver.set_window_size(1600, 1000)
     dash_duo.start_server(dash_app)
     dash_duo.wait_for_page(url=f"{dash_duo.server_url}/design", timeout=20)
     dash_duo.wait_for_element("#design-weight-total", timeout=60)
     time.sleep(2.0)
     base = dash_duo.find_element("#design-semispan-input").get_attribute("value")
-    other = str(float(base) + 12)
+    other = str(float(base) + step)
+    for value in (other, base):
+        before = dash_duo.find_element("#design-weight-total").text
+        _typed(dash_duo, "#design-semispan-input", value)()
+        _settle(dash_duo, before)
+    return base, other
+
+
+@pytest.mark.browser
+def test_a_cached_change_updates_numbers_and_figures_in_time(dash_duo, dash_app):
     # solve both designs once (the cache), then measure the changes between them
-    w0 = dash_duo.find_element("#design-weight-total").text
-    _typed(dash_duo, "#design-semispan-input", other)()
-    _settle(dash_duo, w0)
-    w1 = dash_duo.find_element("#design-weight-total").text
-    _typed(dash_duo, "#design-semispan-input", base)()
-    _settle(dash_duo, w1)
+    base, other = _design_page_with_two_cached(dash_duo, dash_app, 12)
     numbers, figures = [], []
     for value in (other, base, other, base):
         n, f = _measure(dash_duo, _typed(dash_duo, "#design-semispan-input", value))
@@ -186,22 +192,11 @@ def test_a_change_draws_its_figures_from_one_response(dash_duo, dash_app):
     server callbacks -- the solve (numbers, tables, menus), the geometry, the planform, and one
     that carries every other figure -- not one callback per figure in two waves (ten before
     this round of work, which the browser handled one after another)."""
-    dash_duo.driver.set_window_size(1600, 1000)
-    dash_duo.start_server(dash_app)
-    dash_duo.wait_for_page(url=f"{dash_duo.server_url}/design", timeout=20)
-    dash_duo.wait_for_element("#design-weight-total", timeout=60)
-    time.sleep(2.0)
-    base = dash_duo.find_element("#design-semispan-input").get_attribute("value")
-    w0 = dash_duo.find_element("#design-weight-total").text
-    _typed(dash_duo, "#design-semispan-input", str(float(base) + 6))()
-    _settle(dash_duo, w0)
-    w1 = dash_duo.find_element("#design-weight-total").text
-    _typed(dash_duo, "#design-semispan-input", base)()
-    _settle(dash_duo, w1)
+    _base, other = _design_page_with_two_cached(dash_duo, dash_app, 6)
     dash_duo.driver.execute_script(_COUNT_REQUESTS)
-    w2 = dash_duo.find_element("#design-weight-total").text
-    _typed(dash_duo, "#design-semispan-input", str(float(base) + 6))()      # cached now
-    _settle(dash_duo, w2)
+    before = dash_duo.find_element("#design-weight-total").text
+    _typed(dash_duo, "#design-semispan-input", other)()      # cached now
+    _settle(dash_duo, before)
     requests = dash_duo.driver.execute_script("return window._swRequests;")
     print("\nrequests of a cached change:", requests)
     views = [r for r in requests if "design-mode-fig.figure" in r]
