@@ -25,7 +25,7 @@ import logging
 from typing import Any
 
 import dash
-from dash import Input, Output, State, callback, dcc, html, no_update
+from dash import Input, Output, State, callback, clientside_callback, dcc, html, no_update
 
 from app import figures, validate
 from app.cache import run_with_info
@@ -222,6 +222,9 @@ def layout(**_query):
                 "vibration and the static response to pressure.")),
         ]),
         dcc.Store(id="panel-design", storage_type="memory"),
+        # the ply table as the user left it, for the browser session (a DataTable's own
+        # persistence keeps typed cells only, not rows added or filled in by the page)
+        dcc.Store(id="panel-plies-kept", storage_type="session"),
         html.Div(id="panel-stale", className="alert notice stale-note", role="status", hidden=True,
                  children="The form has changed since the last Run: the results below are of the previous "
                           "form. Press Run to update them."),
@@ -396,6 +399,30 @@ def plies_from_preset(mode, preset, ply_thickness, name):
     rows = [{c: p.get(c) for c, _ in PLY_COLUMNS} for p in laminates.laminate(preset, t if t and t > 0 else None)]
     base = (name or "").strip() or "panel"
     return rows, base if base.endswith("(ply table)") else f"{base} — {preset} (ply table)"
+
+
+# every change of the ply table (typed, added, deleted, filled from a preset) is kept for the
+# session; on the page's first call the kept table comes back (a kept table equal to the one
+# shown changes nothing, so keeping and restoring cannot call each other for ever)
+clientside_callback(
+    "function(rows) { return Array.isArray(rows) ? rows : window.dash_clientside.no_update; }",
+    Output("panel-plies-kept", "data"),
+    Input("panel-plies", "data"),
+    prevent_initial_call=True,
+)
+clientside_callback(
+    """
+    function(_ts, kept, rows) {
+        const nu = window.dash_clientside.no_update;
+        if (!Array.isArray(kept) || !kept.length || JSON.stringify(kept) === JSON.stringify(rows)) { return nu; }
+        return kept;
+    }
+    """,
+    Output("panel-plies", "data", allow_duplicate=True),
+    Input("panel-plies-kept", "modified_timestamp"),
+    State("panel-plies-kept", "data"), State("panel-plies", "data"),
+    prevent_initial_call="initial_duplicate",
+)
 
 
 @callback(

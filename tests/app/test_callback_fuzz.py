@@ -356,11 +356,16 @@ def test_background_callbacks_check_every_input_before_a_job(site):
     assert not site.jobs, "a crafted request started a background job"
 
 
+def _views(site) -> dict:
+    """The Design page's callback that draws a result's figures (the weight figure among them)."""
+    return next(d for d in site.server_deps() if "design-weight-fig.figure" in d["output"].strip(".").split("..."))
+
+
 def test_malformed_requests_are_refused_with_a_reason(site):
     """The envelope: bodies that are not the renderer's request for one of the app's
     server-side callbacks are refused (4xx, one line), whatever they carry."""
     limit = site.client.application.config["MAX_CONTENT_LENGTH"]
-    dep = next(d for d in site.server_deps() if d["output"] == "design-weight-fig.figure")
+    dep = _views(site)
     good = site.body(dep, site.baseline(dep))
     bodies = {
         "not JSON": b"{", "null": b"null", "a list": b"[]", "an empty object": b"{}", "a number": b"1",
@@ -408,9 +413,11 @@ def test_a_figure_is_cached_under_the_design_it_shows(site):
     under the hash of another (the figure cache is shared by all users)."""
     from app import cache
 
-    dep = next(d for d in site.server_deps() if d["output"] == "design-weight-fig.figure")
-    current = dict(site.values[("design-current", "data")], hash="f" * 64)
-    r = site.post(site.body(dep, [current]))
+    dep = _views(site)
+    vals = site.baseline(dep)
+    k = next(k for k, slot in enumerate(site.slots(dep)) if slot["id"] == "design-current")
+    vals[k] = dict(site.values[("design-current", "data")], hash="f" * 64)
+    r = site.post(site.body(dep, vals, trigger=k))
     site.check(r, "forged hash")
     assert r.status_code == 200
     assert not [k for k in cache.get_cache().iterkeys() if "/" + "f" * 64 + "/" in str(k)]

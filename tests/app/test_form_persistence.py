@@ -67,3 +67,43 @@ def test_the_form_is_kept_across_navigation_and_reload(dash_duo, dash_app, path)
                   msg=f"{path} {selector} not kept after {leave}: {_read(dash_duo, kind, selector)!r} "
                       f"instead of {wanted[selector]!r}")
     assert not [e for e in dash_duo.get_logs() if e.get("level") == "SEVERE"]
+
+
+_PLY_ANGLES = ("return [...document.querySelectorAll("
+               "'#panel-plies td[data-dash-column=\"angle\"]')].map(td => td.textContent.trim());")
+
+
+@pytest.mark.browser
+def test_the_panel_ply_table_is_kept_across_navigation_and_reload(dash_duo, dash_app):
+    """The ply table as the user left it: filled from the preset (switching to the ply table),
+    a ply added, one deleted -- all the page's own changes, which a DataTable's persistence does
+    not keep -- comes back after navigation and after a reload, with the ply-table mode."""
+    from dash.testing.wait import until
+
+    dash_duo.start_server(dash_app)
+    dash_duo.wait_for_page(url=f"{dash_duo.server_url}/panel", timeout=20)
+    dash_duo.wait_for_element("#panel-run", timeout=20)
+    click_radio(dash_duo, "#panel-laminate-mode", "plies")
+    until(lambda: dash_duo.find_element("#panel-plies-block").is_displayed(), timeout=10)
+    until(lambda: len(dash_duo.driver.execute_script(_PLY_ANGLES)) > 0, timeout=10)
+    from_preset = dash_duo.driver.execute_script(_PLY_ANGLES)
+    dash_duo.driver.execute_script("document.getElementById('panel-add-ply').click();")
+    until(lambda: len(dash_duo.driver.execute_script(_PLY_ANGLES)) == len(from_preset) + 1, timeout=10)
+    delete = dash_duo.find_elements("#panel-plies td.dash-delete-cell")
+    dash_duo.driver.execute_script("arguments[0].click();", delete[0])
+    until(lambda: len(dash_duo.driver.execute_script(_PLY_ANGLES)) == len(from_preset), timeout=10)
+    left = dash_duo.driver.execute_script(_PLY_ANGLES)
+    assert left == from_preset[1:] + from_preset[-1:]          # first ply deleted, the top one copied
+    for leave in ("nav", "reload"):
+        if leave == "nav":
+            dash_duo.find_element("a.nav-link[href='/']").click()
+            dash_duo.wait_for_element(".page.home", timeout=20)
+            dash_duo.find_element("a.nav-link[href='/panel']").click()
+        else:
+            dash_duo.driver.refresh()
+        dash_duo.wait_for_element("#panel-run", timeout=20)
+        until(lambda: dash_duo.find_element("#panel-plies-block").is_displayed(), timeout=10,
+              msg=f"the ply-table mode was not kept after {leave}")
+        until(lambda: dash_duo.driver.execute_script(_PLY_ANGLES) == left, timeout=10,
+              msg=f"the ply table was not kept after {leave}: {dash_duo.driver.execute_script(_PLY_ANGLES)}")
+    assert not [e for e in dash_duo.get_logs() if e.get("level") == "SEVERE"]
