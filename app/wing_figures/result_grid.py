@@ -88,41 +88,83 @@ def resample_segments(segs, n: tuple[int, int] = RESAMPLE):
 
 def _crossing(pa, pb, wa, wb):
     """The point where the linear interpolation of w from ``pa`` (wa) to ``pb`` (wb) is zero."""
-    t = wa / (wa - wb)
+    t = min(max(wa / (wa - wb), 0.0), 1.0)
     return pa + t * (pb - pa)
 
 
 def zero_contour(segs) -> tuple[list, list]:
     """The lines where the field is zero (marching squares on each segment's own grid, linear
     along the cell edges; a saddle cell is split by the sign of its centre value), as
-    ``(x, y)`` point lists with ``None`` between line pieces (plotly's gaps).  A point with
-    w = 0 exactly counts as positive."""
+    ``(x, y)`` point lists with ``None`` between line pieces (plotly's gaps).
+
+    A value within 1e-6 of the field's largest magnitude counts as zero: the line passes
+    through such a grid point when the cell has both signs around it, and a row of them (a
+    clamped root, where w is zero up to round-off) is no line of its own (a line meeting it
+    ends one cell short)."""
     out_x: list = []
     out_y: list = []
+    finite = [np.abs(W[np.isfinite(W)]) for _, _, W in segs]
+    scale = max((float(a.max()) for a in finite if a.size), default=0.0)
+    tol = 1e-6 * scale
     for X, Y, W in segs:
         P = np.stack([X, Y], axis=-1)
-        pos = W >= 0
+        sign = np.where(W > tol, 1, np.where(W < -tol, -1, 0))
         ny, nx = W.shape
         for i in range(ny - 1):
             for j in range(nx - 1):
                 corners = ((i, j), (i, j + 1), (i + 1, j + 1), (i + 1, j))   # round the cell
-                signs = [pos[c] for c in corners]
-                if all(signs) or not any(signs):
+                signs = [int(sign[c]) for c in corners]
+                if not (1 in signs and -1 in signs) or not all(np.isfinite([W[c] for c in corners])):
                     continue
-                vals = [W[c] for c in corners]
-                if not all(np.isfinite(vals)):
-                    continue
-                pts = []
-                for k in range(4):                     # edges k -> k+1, in order round the cell
+                cuts, zeros = [], []
+                for k in range(4):                     # corner k, then the edge k -> k+1
                     a, b = corners[k], corners[(k + 1) % 4]
-                    if pos[a] != pos[b]:
-                        pts.append(_crossing(P[a], P[b], W[a], W[b]))
-                if len(pts) == 4:                      # a saddle: pair the crossings by the centre
-                    centre_pos = sum(vals) / 4.0 >= 0
-                    pairs = ((0, 1), (2, 3)) if centre_pos != signs[1] else ((0, 3), (1, 2))
-                else:
-                    pairs = ((0, 1),)
-                for m, n in pairs:
-                    out_x += [float(pts[m][0]), float(pts[n][0]), None]
-                    out_y += [float(pts[m][1]), float(pts[n][1]), None]
+                    if signs[k] == 0:
+                        zeros.append(P[a])
+                    if signs[k] * signs[(k + 1) % 4] < 0:
+                        cuts.append(_crossing(P[a], P[b], W[a], W[b]))
+                if len(cuts) == 4:                     # a saddle: pair the crossings by the centre
+                    centre_pos = sum(W[c] for c in corners) / 4.0 >= 0
+                    pieces = [(cuts[0], cuts[1]), (cuts[2], cuts[3])] if centre_pos != (signs[1] > 0) \
+                        else [(cuts[0], cuts[3]), (cuts[1], cuts[2])]
+                elif len(cuts) == 2:
+                    pieces = [tuple(cuts)]
+                elif len(cuts) + len(zeros) == 2:      # through a zero corner (or two)
+                    pieces = [tuple(zeros + cuts)]
+                else:                                  # a cell along a zero edge: no line of its own
+                    pieces = []
+                for piece in pieces:
+                    out_x += [float(q[0]) for q in piece] + [None]
+                    out_y += [float(q[1]) for q in piece] + [None]
+        # grid lines that are zero end to end, between a positive and a negative cell (a nodal
+        # line through the grid's own points; an edge of the grid is never one)
+        for (i, j), (di, dj) in _zero_edges(sign):
+            side = [_cell_sign(sign, i + a, j + b) for a, b in ((-dj, -di), (0, 0))]
+            if side[0] * side[1] < 0:
+                a, b = P[i, j], P[i + di, j + dj]
+                out_x += [float(a[0]), float(b[0]), None]
+                out_y += [float(a[1]), float(b[1]), None]
     return out_x, out_y
+
+
+def _zero_edges(sign):
+    """The grid edges ((i, j), (di, dj)) whose two end values are both zero."""
+    ny, nx = sign.shape
+    for i in range(ny):
+        for j in range(nx):
+            if sign[i, j]:
+                continue
+            if j + 1 < nx and not sign[i, j + 1]:
+                yield (i, j), (0, 1)
+            if i + 1 < ny and not sign[i + 1, j]:
+                yield (i, j), (1, 0)
+
+
+def _cell_sign(sign, i, j) -> int:
+    """+1 (-1) if the cell (i, j) has only positive (negative) values besides zeros, else 0
+    (mixed, all zero, or no such cell)."""
+    ny, nx = sign.shape
+    if not (0 <= i < ny - 1 and 0 <= j < nx - 1):
+        return 0
+    vals = {int(v) for v in sign[i:i + 2, j:j + 2].ravel()} - {0}
+    return vals.pop() if len(vals) == 1 else 0

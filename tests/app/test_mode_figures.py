@@ -58,7 +58,8 @@ def test_an_in_plane_mode_is_drawn_from_above_with_its_deformed_planform(jet):
 def test_the_plan_view_draws_w_and_its_nodal_lines(jet):
     """The plan view's heatmap is w / max|w| on [-1, 1]; its dotted nodal lines are where the
     engine's w changes sign: every point of them lies on a grid-cell edge whose end values
-    have opposite signs, at the linear-interpolation zero (to 1e-9 in)."""
+    have opposite signs, at the linear-interpolation zero (to 1e-9 in), or is a grid point
+    where w is zero (|w| <= 1e-6 max|w|)."""
     m = jet["modes"]
     k = next(i for i, lab in enumerate(m["labels"]) if "bending" in lab and "2nd" in lab) \
         if any("2nd" in lab and "bending" in lab for lab in m["labels"]) else 1
@@ -71,12 +72,14 @@ def test_the_plan_view_draws_w_and_its_nodal_lines(jet):
     W = np.asarray(m["shapes"][k][0], float)
     pts = [(x, y) for y, x in zip(nodal.x, nodal.y) if x is not None]
     assert pts, "a mode above the first has a nodal line"
-    edges = []
+    tol = 1e-6 * np.abs(W).max()
+    edges = [(X[i, j], Y[i, j]) for i, j in zip(*np.nonzero(np.abs(W) <= tol))]
     ny, nx = W.shape
     for i in range(ny):
         for j in range(nx):
             for di, dj in ((0, 1), (1, 0)):
-                if i + di < ny and j + dj < nx and (W[i, j] >= 0) != (W[i + di, j + dj] >= 0):
+                if i + di < ny and j + dj < nx and W[i, j] * W[i + di, j + dj] < 0 \
+                        and min(abs(W[i, j]), abs(W[i + di, j + dj])) > tol:
                     t = W[i, j] / (W[i, j] - W[i + di, j + dj])
                     edges.append((X[i, j] + t * (X[i + di, j + dj] - X[i, j]),
                                   Y[i, j] + t * (Y[i + di, j + dj] - Y[i, j])))
@@ -127,3 +130,16 @@ def test_the_design_page_shows_the_plan_view_and_3d_on_request(dash_duo, dash_ap
         == title.split("<br>")[0]
     dash_duo.find_element("#design-mode-view label:nth-child(1)").click()        # back to the plan view
     until(lambda: types() and types()[0].startswith("heatmap"), timeout=30, msg="no plan view again")
+
+
+def test_a_clamped_root_is_not_a_nodal_line():
+    """w = y^2 (x - 0.5) on a plate clamped at y = 0 with round-off (+-1e-15) along the root:
+    the only nodal line is x = 0.5; the root row, zero up to round-off, draws none."""
+    from app.wing_figures.result_grid import zero_contour
+
+    X, Y = np.meshgrid(np.linspace(0, 1, 9), np.linspace(0, 2, 11))
+    W = Y ** 2 * (X - 0.5 + 1e-3)
+    W[0] = 1e-15 * np.where(np.arange(9) % 2, 1.0, -1.0)
+    xs, ys = zero_contour([(X, Y, W)])
+    pts = np.array([(x, y) for x, y in zip(xs, ys) if x is not None])
+    assert len(pts) and np.allclose(pts[:, 0], 0.5 - 1e-3, atol=1e-9)
