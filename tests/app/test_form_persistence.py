@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from .ui import click_radio, select_option, set_input
+from .ui import click_radio, leave_and_return, select_option, set_input
 
 #: page, the element that says it is ready, and the edits: (kind, selector, value, how to read it back)
 EDITS = {
@@ -54,12 +54,7 @@ def test_the_form_is_kept_across_navigation_and_reload(dash_duo, dash_app, path)
     wanted = {s: _read(dash_duo, k, s) for k, s, _ in edits}
     assert wanted != before                                  # the edits took
     for leave in ("nav", "reload"):
-        if leave == "nav":
-            dash_duo.find_element("a.nav-link[href='/']").click()
-            dash_duo.wait_for_element(".page.home", timeout=20)
-            dash_duo.find_element(f"a.nav-link[href='{path}']").click()
-        else:
-            dash_duo.driver.refresh()
+        leave_and_return(dash_duo, path, leave)
         dash_duo.wait_for_element(ready, timeout=20)
         for kind, selector, _ in edits:
             dash_duo.wait_for_element(selector, timeout=20)
@@ -95,12 +90,7 @@ def test_the_panel_ply_table_is_kept_across_navigation_and_reload(dash_duo, dash
     left = dash_duo.driver.execute_script(_PLY_ANGLES)
     assert left == from_preset[1:] + from_preset[-1:]          # first ply deleted, the top one copied
     for leave in ("nav", "reload"):
-        if leave == "nav":
-            dash_duo.find_element("a.nav-link[href='/']").click()
-            dash_duo.wait_for_element(".page.home", timeout=20)
-            dash_duo.find_element("a.nav-link[href='/panel']").click()
-        else:
-            dash_duo.driver.refresh()
+        leave_and_return(dash_duo, "/panel", leave)
         dash_duo.wait_for_element("#panel-run", timeout=20)
         until(lambda: dash_duo.find_element("#panel-plies-block").is_displayed(), timeout=10,
               msg=f"the ply-table mode was not kept after {leave}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from .ui import click_radio, select_option, set_input
+from .ui import click_radio, leave_and_return, select_option, set_input
 
 
 @pytest.mark.browser
@@ -31,12 +31,7 @@ def test_the_last_optimisation_comes_back_after_navigation(dash_duo, dash_app):
     label = dash_duo.find_element("#opt-result-label").text
     n_rows = len(dash_duo.find_elements("#opt-history-table tbody tr"))
     for leave in ("nav", "reload"):
-        if leave == "nav":
-            dash_duo.find_element("a.nav-link[href='/']").click()
-            dash_duo.wait_for_element(".page.home", timeout=20)
-            dash_duo.find_element("a.nav-link[href='/optimise']").click()
-        else:
-            dash_duo.driver.refresh()
+        leave_and_return(dash_duo, "/optimise", leave)
         until(lambda: dash_duo.find_elements("#opt-verdict"), timeout=30, msg=f"the result was lost ({leave})")
         assert dash_duo.find_element("#opt-verdict").text == verdict
         assert dash_duo.find_element("#opt-result-label").text == label

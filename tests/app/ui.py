@@ -59,3 +59,14 @@ def screenshot(dash_duo, selector, path, block="start"):
 def assert_no_console_errors(dash_duo):
     severe = [e for e in dash_duo.get_logs() if e.get("level") == "SEVERE"]
     assert severe == [], f"browser console errors: {severe[:3]}"
+
+
+def leave_and_return(dash_duo, path, how):
+    """Leave the page ``path`` and come back: ``how`` "nav" (Home by the navigation bar, then
+    back) or "reload" (the browser's reload)."""
+    if how == "nav":
+        dash_duo.find_element("a.nav-link[href='/']").click()
+        dash_duo.wait_for_element(".page.home", timeout=20)
+        dash_duo.find_element(f"a.nav-link[href='{path}']").click()
+    else:
+        dash_duo.driver.refresh()
