@@ -14,9 +14,10 @@ How it is measured (headless Chromium on this machine, the app's own server in a
   session), with the server's cache warm (another user solved the default design before).
 
 The issue's targets are NOT all met on this 2-core machine (README "Speed in the browser").
-Measured on a quiet machine: a cached change shows its numbers in 0.18-0.23 s (before this
-round of work 0.24-0.43 s) and all its figures in 0.65-0.90 s (1.5 s); the Design page's first
-load takes 3.3 s (5.2 s), the other pages 0.35-1.1 s.  What is left is the browser's own work:
+Measured on a quiet machine: a cached change shows its numbers in 0.16-0.23 s (before this
+round of work 0.24-0.43 s) and all its figures in 0.57-0.90 s (1.5 s); the Design page's first
+load takes 2.7 s to every figure (5.2 s, then to two figures), the other pages 0.3-1.1 s.
+What is left is the browser's own work:
 Dash's renderer spends about 75 ms between the key and the request (every one of the page's
 ~450 components is checked on each store update) and about 60 ms from the answer to the new
 numbers on screen; drawing the nine figures takes 250-350 ms of Chromium's main thread in
