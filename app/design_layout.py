@@ -38,7 +38,7 @@ from dash import dcc, html
 
 from app import figures
 from app.designs import fields, kept_skins, presets
-from app.wing_figures import style
+from app.wing_figures import modes, style
 
 # --------------------------------------------------------------------------- ids
 
@@ -48,7 +48,8 @@ VALUE_IDS.update({k: f"design-{k}" for k in fields.TEXT_KEYS + fields.TOGGLE_KEY
 
 #: the mode figure's views (:data:`app.wing_figures.modes.MODE_VIEWS`): a plan-view map of w
 #: (the default: drawn in a fraction of the 3D surface's time) or the 3D surface
-MODE_VIEW_OPTIONS = [{"label": "Plan view", "value": "plan"}, {"label": "3D", "value": "3d"}]
+MODE_VIEW_OPTIONS = [{"label": label, "value": view}
+                     for label, view in zip(("Plan view", "3D"), modes.MODE_VIEWS, strict=True)]
 
 GRAPHS = {  # graph id -> (card title, file name of the exported image)
     "design-planform-fig": ("Planform, spars, ribs and tow paths", "planform"),

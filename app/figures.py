@@ -27,8 +27,7 @@ FONT = "Inter, Segoe UI, Helvetica Neue, Arial, sans-serif"
 #: carries about 7 kB of per-trace-type defaults in every figure, which the browser parses
 #: and applies on every redraw; the figures set their own colours and styles.
 TEMPLATE = go.layout.Template(layout=dict(
-    colorway=["#636efa", "#EF553B", "#00cc96", "#ab63fa", "#FFA15A", "#19d3f3", "#FF6692",
-              "#B6E880", "#FF97FF", "#FECB52"],
+    colorway=pio.templates["plotly"].layout.colorway,      # plotly's own trace colours
     hovermode="closest", hoverlabel=dict(align="left"),
     xaxis=dict(automargin=True, gridcolor="#eef1f4", zerolinecolor="#d5dbe1", linecolor="#c5ccd3",
                title=dict(standoff=15)),

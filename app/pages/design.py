@@ -5,11 +5,12 @@ Inputs (sliders with a typed entry beside each, units and bounds from
 :data:`app.designs.fields.FIELDS`; the layout is built by :mod:`app.design_layout`)
 build a wing design file (:func:`app.designs.builder.build_design`, the same JSON as the
 CLI and the presets); it goes through the result cache
-(:func:`app.cache.run_with_info`, keyed by the design hash), and the figures are drawn
-from the cached result by one callback each, so a change redraws only what it affects:
-the planform only when the geometry changes, the 3D mode when the result or the mode
-selection changes, and so on.  With the "Flutter" box on (:mod:`app.designs.flutter`) the
-design asks for the engine's flutter sweep and ``draw_flutter`` draws V-g and V-f
+(:func:`app.cache.run_with_info`, keyed by the design hash).  The planform is drawn from
+the inputs at once (``update_geometry``, ``draw_planform``: no engine call); the solve
+(``run_design``) fills the numbers, tables and menus, and one callback (``draw_views``)
+draws every other figure of the result from the figure cache, in one response; a layer
+picked redraws only its own map.  With the "Flutter" box on (:mod:`app.designs.flutter`)
+the design asks for the engine's flutter sweep and ``flutter_view`` gives V-g and V-f
 (:mod:`app.wing_figures.flutter`) with their caption.  Invalid inputs (:class:`app.designs.fields.FormError`) and
 designs (``engine.design.SpecError``) are reported in ``design-error`` and the last good
 figures stay.
@@ -467,8 +468,7 @@ def skin_layer_menu(result: dict, layer) -> tuple[list, int]:
 
 def skins_view(result: dict, view, layer) -> dict:
     view = validate.picked(view, skins.SKIN_VIEWS, skins.SKIN_VIEWS[0])
-    n = len((((result.get("skins") or {}).get("upper")) or {}).get("layers") or [])
-    layer = validate.index(layer, n) if n else 0
+    _options, layer = skin_layer_menu(result, layer)
     return _figure(result, "skins", (view, layer), lambda: skins.skin_map_figure(result, view, layer))
 
 
@@ -507,7 +507,8 @@ def flutter_view(result: dict, shown=None) -> tuple:
 
 
 def draw_flutter(current, shown=None):
-    """:func:`flutter_view` of the current-design store (empty figures without a result)."""
+    """:func:`flutter_view` of a current-design store (empty figures without a result; the
+    "Flutter off" figures already shown: PreventUpdate), for callers that hold the store."""
     result, msg = _result_of(current)
     if not result:
         return figures.empty_figure(msg), figures.empty_figure(msg), [], FLUTTER_CAPTION
@@ -575,8 +576,8 @@ _VIEW_OUTPUTS = dict(
                 mode=Input("design-mode-select", "value"), m_view=Input("design-mode-view", "value"),
                 s_view=Input("design-skins-view", "value"), case=Input("design-static-case", "value"),
                 m_case=Input("design-margin-case", "value"), b_skin=Input("design-buckling-skin", "value"),
-                # the layer menus are States: their callbacks (skins_layers, margin_layers) run
-                # beside this one, not before it; a layer picked redraws its map alone (below)
+                # the layer menus are States: they come with the solve (run_design) or, for a
+                # new margin case, from margin_layers; a layer picked redraws its map alone (below)
                 s_layer=State("design-skins-layer", "value"), m_layer=State("design-margin-layer", "value"),
                 f_class=State("design-flutter-caption", "className")),
 )
@@ -617,6 +618,8 @@ def draw_margin_layer(layer, current, case):
     result, msg = _result_of(current)
     return margin_view(result, case, layer) if result else figures.empty_figure(msg)
 
+
+# ---- loading designs: presets and files (the shared link is read by layout())
 
 _LOAD_OUTPUTS = {k: Output(i, "value", allow_duplicate=True) for k, i in VALUE_IDS.items()}
 
