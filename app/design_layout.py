@@ -120,26 +120,29 @@ def _slider_field(key: str, values: dict, *, label_id: str | None = None,
 def sync_js(f: fields.Field, positions: bool) -> str:
     """The slider and its typed entry show one value (a typed value outside the slider's
     range leaves the slider alone: the builder reports it).  For the member counts a
-    position list of another length is cleared (back to even spacing)."""
+    position list of another length is cleared (back to even spacing).
+
+    The callback's only output is the slider: a moved slider hands its value to the typed
+    entry (and a cleared position list to its input) with ``dash_clientside.set_props``.  The
+    solve reads the typed entries; had they been outputs here, the page's renderer would hold
+    every solve back until this callback had run (about 50 ms more per change)."""
     clear = """
-        let pos = nu;
         if (v !== null && v !== undefined && typeof p === 'string' && p.trim()) {
             const n = p.split(/[\\s,;]+/).filter(s => s.length).length;
-            if (n !== Number(v)) { pos = ''; }
-        }""" if positions else ""
-    ret_typed = "[inRange(v) ? v : nu, nu" + (", pos]" if positions else "]")
-    ret_slider = "[nu, v" + (", pos]" if positions else "]")
-    none = "[nu, nu" + (", nu]" if positions else "]")
+            if (n !== Number(v)) { set({'%s': {value: ''}}); }
+        }""" % (POSITIONS_ID.get(f.key, "") if positions else "") if positions else ""
     args = "s, i, p" if positions else "s, i"
     return f"""
     function({args}) {{
-        const nu = window.dash_clientside.no_update;
-        const trig = (window.dash_clientside.callback_context.triggered || []).map(t => t.prop_id);
+        const dc = window.dash_clientside, nu = dc.no_update;
+        const set = props => {{ for (const id in props) {{ dc.set_props(id, props[id]); }} }};
+        const trig = (dc.callback_context.triggered || []).map(t => t.prop_id);
         const typed = trig.some(t => t.startsWith('{f.input_id}.'));
-        const v = typed ? i : s;
         const inRange = x => typeof x === 'number' && isFinite(x) && x >= {f.lo} && x <= {f.hi};
-        {clear}
-        if (typed) {{ return {ret_typed}; }}
+        const hand = v => {{ {clear}
+            if (!typed) {{ set({{'{f.input_id}': {{value: v}}}}); }}
+        }};
+        if (typed) {{ hand(i); return inRange(i) && i !== s ? i : nu; }}
         // a burst of slider steps from the keyboard (arrow keys) hands on only its last value,
         // {SLIDER_QUIET_MS} ms after the last step, so that one solve runs instead of one per step;
         // a mouse change (one value per release) is handed on at once
@@ -155,10 +158,14 @@ def sync_js(f: fields.Field, positions: bool) -> str:
         const seq = (seqs['{f.key}'] || 0) + 1;
         seqs['{f.key}'] = seq;
         const keyed = performance.now() - (window._steerwingSliderKeyAt || -1e9) < {SLIDER_KEY_MS};
-        if (!keyed) {{ return {ret_slider}; }}
-        return new Promise(resolve => setTimeout(
-            () => resolve(seqs['{f.key}'] === seq ? {ret_slider} : {none}), {SLIDER_QUIET_MS}));
+        if (!keyed) {{ hand(s); return nu; }}
+        setTimeout(() => {{ if (seqs['{f.key}'] === seq) {{ hand(s); }} }}, {SLIDER_QUIET_MS});
+        return nu;
     }}"""
+
+
+#: the position list cleared when a member count changes to another number of members
+POSITIONS_ID = {"nspars": "design-spar-positions", "nribs": "design-rib-positions"}
 
 
 #: the quiet time (ms) after a keyboard slider step before its value is handed on (bursts coalesce)

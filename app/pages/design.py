@@ -8,8 +8,9 @@ CLI and the presets); it goes through the result cache
 (:func:`app.cache.run_with_info`, keyed by the design hash).  The planform is drawn from
 the inputs at once (``update_geometry``, ``draw_planform``: no engine call); the solve
 (``run_design``) fills the numbers, tables and menus, and one callback (``draw_views``)
-draws every other figure of the result from the figure cache, in one response; a layer
-picked redraws only its own map.  With the "Flutter" box on (:mod:`app.designs.flutter`)
+draws every other figure of the result from the figure cache, in one response that carries
+only the views that changed (their digests are kept in ``design-drawn``): a layer picked
+sends its own map alone.  With the "Flutter" box on (:mod:`app.designs.flutter`)
 the design asks for the engine's flutter sweep and ``flutter_view`` gives V-g and V-f
 (:mod:`app.wing_figures.flutter`) with their caption.  Invalid inputs (:class:`app.designs.fields.FormError`) and
 designs (``engine.design.SpecError``) are reported in ``design-error`` and the last good
@@ -70,6 +71,7 @@ from app.design_layout import (
     FLUTTER_CAPTION,
     FLUTTER_CAPTION_OFF,
     GRAPHS,
+    POSITIONS_ID,
     VALUE_IDS,
     form,
     lower_same_options,
@@ -188,6 +190,9 @@ def layout(d: str | None = None, preset: str | None = None, library: str | None 
         # itself is kept on the server for the browser session (app.cache.working_design)
         dcc.Store(id="design-history", storage_type="session"),
         dcc.Store(id="design-geometry"),
+        # digests of the views this page shows now (draw_views sends only the changed ones)
+        dcc.Store(id="design-drawn", data={}),
+        dcc.Store(id="design-shown", data={}),      # and of the solve's outputs (run_design)
         html.Div(className="design-layout", children=[
             html.Aside([form(values, template, shown_preset), library_ui.save_block("design")],
                        className="sidebar design-sidebar"),
@@ -220,42 +225,40 @@ _VALUES = {k: Input(i, "value") for k, i in VALUE_IDS.items()}
         warnings=Output("design-warnings-wrap", "children"),
         share=Output("design-share-url", "value"),
         table=Output("design-modes-wrap", "children"),
-        m_options=Output("design-mode-select", "options"),
-        m_value=Output("design-mode-select", "value"),
-        c_options=Output("design-static-case", "options"),
-        c_value=Output("design-static-case", "value"),
-        mc_options=Output("design-margin-case", "options"),
-        mc_value=Output("design-margin-case", "value"),
         governing=Output("design-governing-body", "children"),
         governing_off=Output("design-governing-show", "hidden"),
-        b_skin=Output("design-buckling-skin", "value"),
         history=Output("design-history", "data"),
         undo_off=Output("design-undo", "disabled"),
         redo_off=Output("design-redo", "disabled"),
-        s_options=Output("design-skins-layer", "options"), s_layer=Output("design-skins-layer", "value"),
-        ml_options=Output("design-margin-layer", "options"), ml_layer=Output("design-margin-layer", "value"),
+        shown=Output("design-shown", "data"),
     ),
     inputs=dict(values=_VALUES, template=Input("design-template", "data"),
-                m_value=State("design-mode-select", "value"),
-                c_value=State("design-static-case", "value"),
-                mc_value=State("design-margin-case", "value"),
-                history=State("design-history", "data"),
-                menus=dict(s_options=State("design-skins-layer", "options"),
-                           s_layer=State("design-skins-layer", "value"),
-                           ml_options=State("design-margin-layer", "options"),
-                           ml_layer=State("design-margin-layer", "value"))),
+                history=State("design-history", "data"), shown=State("design-shown", "data")),
     running=[(Output("design-status", "className"), "summary busy", "summary")],
 )
+def run_design(values, template, history=None, shown=None):
+    """Build the design from the inputs, solve it through the cache, fill the numbers and
+    tables; keep the design for the browser session (``app.cache.keep_working_design``) and
+    in the undo history (``design-history``).  Outputs the page shows already are not sent
+    again (their digests in ``design-shown``): each output sent costs the page's renderer a
+    pass over all its components.  The views and their menus come from :func:`draw_views`,
+    asked for at the same time."""
+    out = _run_design(values, template, history)
+    shown = shown if isinstance(shown, dict) else {}
+    digests = {**{k: v for k, v in shown.items() if k in SHOWN}, **{
+        k: _digest(out[k]) for k in SHOWN if out.get(k, no_update) is not no_update}}
+    return {**out, **{k: no_update for k in SHOWN if out.get(k, no_update) is not no_update
+                      and shown.get(k) == digests[k]}, "shown": digests}
 
 
-def run_design(values, template, m_value, c_value, mc_value=None, history=None, menus=None):
-    """Build the design from the inputs, solve it through the cache, fill the tables; keep
-    the design for the browser session (``app.cache.keep_working_design``) and in the undo
-    history (``design-history``)."""
-    keep = {k: no_update for k in ("current", "status", "warnings", "share", "table", "m_options",
-                                   "m_value", "c_options", "c_value", "mc_options", "mc_value",
-                                   "governing", "governing_off", "b_skin", "history", "undo_off",
-                                   "redo_off", "s_options", "s_layer", "ml_options", "ml_layer")}
+#: the outputs of :func:`run_design` sent only when they change (no other callback writes them)
+SHOWN = ("error", "error_hidden", "status", "warnings", "share", "table", "governing", "governing_off",
+         "undo_off", "redo_off")
+
+
+def _run_design(values, template, history) -> dict:
+    keep = {k: no_update for k in ("current", "status", "warnings", "share", "table", "governing",
+                                   "governing_off", "history", "undo_off", "redo_off")}
     try:
         design = builder.build_design(values, template)
         result, from_cache = run_with_info(design)
@@ -267,50 +270,44 @@ def run_design(values, template, m_value, c_value, mc_value=None, history=None, 
         log.exception("engine run failed")
         return {**keep, "error": error_box("The engine failed: ", f"{type(exc).__name__}: {exc}"),
                 "error_hidden": False}
-    n_modes, cases = _n_modes(result), _static_cases(result)
-    # a menu value is sent only when it changes: a value sent makes the views redraw
-    m_value = _changed(m_value, validate.index(m_value, n_modes))
-    c_value = _changed(c_value, validate.index(c_value, len(cases)))
-    mc_options = margin_case_options(result)
-    names = [o["name"] for o in mc_options]
-    b_skin = no_update
-    case_name = mc_value                  # the margin case shown
-    if not (isinstance(mc_value, str) and mc_value in names):
-        case_name = mc_value = names[margins.critical_case(result)] if names else None
-        b_skin = _governing_skin(result, mc_value)
-    else:
-        mc_value = no_update
     history = design_history.record(history, design, result.get("hash"))
     governing = design_views.governing_box(result)
-    # the layer menus of the skin and strain-margin maps (with the result: no callback of their
-    # own, which would make the page wait for one more round trip)
-    menus = menus if isinstance(menus, dict) else {}
-    s_options, s_layer = _menu_update(menus, "s", skin_layer_menu(result, menus.get("s_layer")))
-    ml_options, ml_layer = _menu_update(menus, "ml", margin_layer_menu(result, case_name, menus.get("ml_layer")))
     _keep_for_session(design)
     return dict(
         history=history,
         undo_off=not design_history.can_undo(history), redo_off=not design_history.can_redo(history),
-        governing=governing, governing_off=not governing, b_skin=b_skin,
-        s_options=s_options, s_layer=s_layer, ml_options=ml_options, ml_layer=ml_layer,
+        governing=governing, governing_off=not governing,
         current={"design": design, "hash": result.get("hash")},
         error=None, error_hidden=True,
         status=status(result, from_cache, design), warnings=design_views.warnings_box(result),
         share=_share_url(files.encode_design(design)),
         table=modes_table(result),
-        m_options=[{"label": str(i + 1), "value": i} for i in range(n_modes)], m_value=m_value,
-        c_options=[{"label": c.get("name", f"case {i + 1}"), "value": i} for i, c in enumerate(cases)],
-        c_value=c_value,
-        mc_options=[{"label": o["label"], "value": o["name"]} for o in mc_options],
-        mc_value=mc_value,
     )
 
 
-def _menu_update(menus: dict, prefix: str, menu: tuple) -> tuple:
-    """(options, value) of a menu for Dash: each ``no_update`` where it equals the browser's."""
-    options, value = menu
-    return ((no_update if options == menus.get(f"{prefix}_options") else options),
-            _changed(menus.get(f"{prefix}_layer"), value))
+def view_menus(result: dict, picked: dict) -> dict:
+    """The views' menus of a result: options and value of the mode, load-case, margin-case,
+    buckling-skin, skin-layer and margin-layer menus, from the values ``picked`` (keys
+    :data:`_MENU_VALUES`): each kept when the result offers it, else the default -- the
+    critical margin case (with the skin whose panel governs its buckling) and its critical
+    layer."""
+    n_modes, cases = _n_modes(result), _static_cases(result)
+    mc_options = margin_case_options(result)
+    names = [o["name"] for o in mc_options]
+    m_case, b_skin = picked.get("mc_value"), validate.picked(picked.get("b_skin"), BUCKLING_SKINS,
+                                                             BUCKLING_SKINS[0])
+    if not (isinstance(m_case, str) and m_case in names):
+        m_case = names[margins.critical_case(result)] if names else None
+        b_skin = _governing_skin(result, m_case)
+    s_options, s_layer = skin_layer_menu(result, picked.get("s_layer"))
+    ml_options, ml_layer = margin_layer_menu(result, m_case, picked.get("ml_layer"))
+    return dict(
+        m_options=[{"label": str(i + 1), "value": i} for i in range(n_modes)],
+        m_value=validate.index(picked.get("m_value"), n_modes),
+        c_options=[{"label": c.get("name", f"case {i + 1}"), "value": i} for i, c in enumerate(cases)],
+        c_value=validate.index(picked.get("c_value"), len(cases)),
+        mc_options=[{"label": o["label"], "value": o["name"]} for o in mc_options], mc_value=m_case,
+        b_skin=b_skin, s_options=s_options, s_layer=s_layer, ml_options=ml_options, ml_layer=ml_layer)
 
 
 def _changed(old, new):
@@ -386,10 +383,10 @@ def draw_planform(geometry):
         return cached_figure("planform", key, (), lambda: planform.planform_figure(
             {"planform": geometry["planform"], "structure": structure}))
     except (SpecError, ValueError) as exc:      # a planform the engine's geometry refuses
-        return figures.empty_figure(f"Cannot draw the planform: {sentence(exc)}")
+        return figures.empty_figure_dict(f"Cannot draw the planform: {sentence(exc)}")
     except Exception:  # noqa: BLE001
         log.exception("planform figure failed")
-        return figures.empty_figure("Cannot draw the planform.")
+        return figures.empty_figure_dict("Cannot draw the planform.")
 
 
 def _path_dict(path):
@@ -499,7 +496,7 @@ def flutter_view(result: dict, shown=None) -> tuple:
     if flutter.flutter_block(result) is None:
         if shown == FLUTTER_CAPTION_OFF:
             return no_update, no_update, no_update, no_update
-        off = figures.empty_figure(flutter.OFF)
+        off = figures.empty_figure_dict(flutter.OFF)
         return off, off, flutter_caption(result), FLUTTER_CAPTION_OFF
     return (_figure(result, "flutter-vg", (), lambda: flutter.vg_figure(result)),
             _figure(result, "flutter-vf", (), lambda: flutter.vf_figure(result)), flutter_caption(result),
@@ -511,7 +508,7 @@ def draw_flutter(current, shown=None):
     "Flutter off" figures already shown: PreventUpdate), for callers that hold the store."""
     result, msg = _result_of(current)
     if not result:
-        return figures.empty_figure(msg), figures.empty_figure(msg), [], FLUTTER_CAPTION
+        return figures.empty_figure_dict(msg), figures.empty_figure_dict(msg), [], FLUTTER_CAPTION
     out = flutter_view(result, shown)
     if out[0] is no_update:
         raise dash.exceptions.PreventUpdate
@@ -544,18 +541,6 @@ def buckling_view(result: dict, case, skin) -> dict:
     return _figure(result, "buckling", (k, skin), lambda: margins.buckling_figure(result, k, skin))
 
 
-@callback(Output("design-margin-layer", "options", allow_duplicate=True),
-          Output("design-margin-layer", "value", allow_duplicate=True),
-          Input("design-margin-case", "value"), State("design-current", "data"),
-          State("design-margin-layer", "options"), State("design-margin-layer", "value"),
-          prevent_initial_call=True)
-def margin_layers(case, current, options, layer):
-    """The strain-margin layer menu of the margin case picked (a new result's menu comes with
-    :func:`run_design`); unchanged options and value are not sent again."""
-    result, _msg = _result_of(current)
-    return _menu_update({"ml_options": options, "ml_layer": layer}, "ml", margin_layer_menu(result, case, layer))
-
-
 _VIEW_OUTPUTS = dict(
     mode=Output("design-mode-fig", "figure"),
     weight=Output("design-weight-fig", "figure"),
@@ -567,7 +552,17 @@ _VIEW_OUTPUTS = dict(
     f_class=Output("design-flutter-caption", "className"),
     margin=Output("design-margin-fig", "figure"),
     buckling=Output("design-buckling-fig", "figure"),
+    # the menus: their values are inputs too (a value changed here does not call this again)
+    m_options=Output("design-mode-select", "options"), m_value=Output("design-mode-select", "value"),
+    c_options=Output("design-static-case", "options"), c_value=Output("design-static-case", "value"),
+    mc_options=Output("design-margin-case", "options"), mc_value=Output("design-margin-case", "value"),
+    b_skin=Output("design-buckling-skin", "value"),
+    s_options=Output("design-skins-layer", "options"), s_layer=Output("design-skins-layer", "value"),
+    ml_options=Output("design-margin-layer", "options"), ml_layer=Output("design-margin-layer", "value"),
+    drawn=Output("design-drawn", "data"),
 )
+#: the menus' values among the views' outputs (sent when they change, as the user's picks)
+_MENU_VALUES = ("m_value", "c_value", "mc_value", "b_skin", "s_layer", "ml_layer")
 
 
 @callback(
@@ -576,47 +571,67 @@ _VIEW_OUTPUTS = dict(
                 mode=Input("design-mode-select", "value"), m_view=Input("design-mode-view", "value"),
                 s_view=Input("design-skins-view", "value"), case=Input("design-static-case", "value"),
                 m_case=Input("design-margin-case", "value"), b_skin=Input("design-buckling-skin", "value"),
-                # the layer menus are States: they come with the solve (run_design) or, for a
-                # new margin case, from margin_layers; a layer picked redraws its map alone (below)
-                s_layer=State("design-skins-layer", "value"), m_layer=State("design-margin-layer", "value"),
-                f_class=State("design-flutter-caption", "className")),
+                # a layer picked sends its map alone (the others are unchanged)
+                s_layer=Input("design-skins-layer", "value"), m_layer=Input("design-margin-layer", "value"),
+                f_class=State("design-flutter-caption", "className"), drawn=State("design-drawn", "data")),
 )
 def draw_views(current, mode, m_view, s_view, case, m_case, b_skin, s_layer=None, m_layer=None,
-               f_class=None):
-    """Every figure of the current design and its menus' choices, in one response (the figures
-    come from the figure cache).  Always all of them, for any trigger: Dash drops the answer of
-    a call overtaken by a newer one, so each call must be complete.  A figure sent again
-    unchanged costs the browser little (plotly's react finds nothing to redraw)."""
+               f_class=None, drawn=None):
+    """Every view of the solved design (``design-current``, from :func:`run_design`), with
+    its menus, in one response (the figures come from the figure cache).  The solve's
+    response carries only the numbers and tables, so the page shows them first.
+
+    Each call is complete for any trigger (Dash drops the answer of a call overtaken by a
+    newer one), but a view or menu list whose digest equals the one the page shows
+    (``design-drawn``, sent with the views) is not sent again -- a figure sent costs the
+    browser a full redraw (10-50 ms each), the same or not -- and a menu value only when it
+    changes."""
+    picked = dict(m_value=mode, c_value=case, mc_value=m_case, b_skin=b_skin, s_layer=s_layer, ml_layer=m_layer)
     result, msg = _result_of(current)
     if not result:
-        empty = figures.empty_figure(msg)
-        return {**{k: empty for k in ("mode", "weight", "skins", "static", "lift", "vg", "vf",
-                                      "margin", "buckling")},
-                "tip": [], "lift_caption": [], "f_caption": [], "f_class": FLUTTER_CAPTION}
-    out = {"mode": mode_view(result, mode, m_view), "weight": weight_view(result),
-           "skins": skins_view(result, s_view, s_layer), "margin": margin_view(result, m_case, m_layer),
-           "buckling": buckling_view(result, m_case, b_skin)}
-    out["static"], out["tip"] = static_view(result, case)
+        empty = figures.empty_figure_dict(msg)
+        views = {**{k: empty for k in ("mode", "weight", "skins", "static", "lift", "vg", "vf",
+                                       "margin", "buckling")},
+                 "tip": [], "lift_caption": [], "f_caption": [], "f_class": FLUTTER_CAPTION}
+        menus = {k: no_update for k in ("m_options", "c_options", "mc_options", "s_options", "ml_options",
+                                        *_MENU_VALUES)}
+    else:
+        menus = view_menus(result, picked)
+        views = _views(result, menus, m_view, s_view, f_class)
+    out = _unchanged_views({**views, **{k: v for k, v in menus.items() if k.endswith("options")}}, drawn)
+    return {**out, **{k: _changed(picked[k], menus[k]) for k in _MENU_VALUES}}
+
+
+def _views(result: dict, menus: dict, m_view, s_view, f_class) -> dict:
+    """The figures and captions of ``result`` for the menus' values (:func:`view_menus`)."""
+    out = {"mode": mode_view(result, menus["m_value"], m_view), "weight": weight_view(result),
+           "skins": skins_view(result, s_view, menus["s_layer"]),
+           "margin": margin_view(result, menus["mc_value"], menus["ml_layer"]),
+           "buckling": buckling_view(result, menus["mc_value"], menus["b_skin"])}
+    out["static"], out["tip"] = static_view(result, menus["c_value"])
     out["lift"], out["lift_caption"] = lift_view(result)
     out["vg"], out["vf"], out["f_caption"], out["f_class"] = flutter_view(result, f_class)
     return out
 
 
-@callback(Output("design-skins-fig", "figure", allow_duplicate=True), Input("design-skins-layer", "value"),
-          State("design-current", "data"), State("design-skins-view", "value"), prevent_initial_call=True)
-def draw_skins_layer(layer, current, view):
-    """The skin maps for the layer picked.  (A new design's maps come with :func:`draw_views`,
-    which clamps the layer as the menu does, so both draw the same maps.)"""
-    result, msg = _result_of(current)
-    return skins_view(result, view, layer) if result else figures.empty_figure(msg)
+def _digest(view) -> str:
+    """A digest of a view (a figure or its dict, components, text) by its JSON."""
+    def plain(o):
+        if hasattr(o, "to_plotly_json"):
+            return o.to_plotly_json()
+        if hasattr(o, "tobytes"):                     # a numpy array
+            return [str(o.dtype), list(o.shape), hashlib.blake2b(o.tobytes(), digest_size=16).hexdigest()]
+        return str(o)
+    return hashlib.blake2b(json.dumps(view, default=plain).encode(), digest_size=16).hexdigest()
 
 
-@callback(Output("design-margin-fig", "figure", allow_duplicate=True), Input("design-margin-layer", "value"),
-          State("design-current", "data"), State("design-margin-case", "value"), prevent_initial_call=True)
-def draw_margin_layer(layer, current, case):
-    """The strain-margin map for the layer picked (as :func:`draw_skins_layer`)."""
-    result, msg = _result_of(current)
-    return margin_view(result, case, layer) if result else figures.empty_figure(msg)
+def _unchanged_views(views: dict, drawn) -> dict:
+    """``views`` with ``no_update`` for each the page shows already (its digest in ``drawn``),
+    and the digests of all of them as ``drawn``."""
+    drawn = drawn if isinstance(drawn, dict) else {}
+    digests = {k: (drawn.get(k) if v is no_update else _digest(v)) for k, v in views.items()}
+    out = {k: (no_update if drawn.get(k) == digests[k] else v) for k, v in views.items()}
+    return {**out, "drawn": digests}
 
 
 # ---- loading designs: presets and files (the shared link is read by layout())
@@ -824,15 +839,11 @@ def save_design(_clicks, current):
 for _f_ in fields.FIELDS:
     if not _f_.slider:
         continue
-    _counts = _f_.key in ("nspars", "nribs")
-    _outs = [Output(_f_.slider_id, "value"), Output(_f_.input_id, "value")]
-    _ins = [Input(_f_.slider_id, "value"), Input(_f_.input_id, "value")]
-    _states = []
-    if _counts:
-        _pos_id = "design-spar-positions" if _f_.key == "nspars" else "design-rib-positions"
-        _outs.append(Output(_pos_id, "value"))
-        _states.append(State(_pos_id, "value"))
-    clientside_callback(sync_js(_f_, _counts), *_outs, *_ins, *_states, prevent_initial_call=True)
+    _counts = _f_.key in POSITIONS_ID
+    clientside_callback(sync_js(_f_, _counts), Output(_f_.slider_id, "value"),
+                        Input(_f_.slider_id, "value"), Input(_f_.input_id, "value"),
+                        *([State(POSITIONS_ID[_f_.key], "value")] if _counts else []),
+                        prevent_initial_call=True)
 
 
 clientside_callback(

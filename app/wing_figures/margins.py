@@ -16,7 +16,8 @@ from app.wing_figures.result_grid import outline_from_grid, resample_segments, s
 from app.wing_figures.style import layout, plan_axes
 
 __all__ = [
-    "MARGIN_RANGE", "NO_BUCKLING", "MARGIN_SCALE", "margin_colour", "critical_case",
+    "MARGIN_RANGE", "NO_BUCKLING", "MARGIN_SCALE", "margin_colour", "BUCKLING_BANDS", "buckling_band",
+    "band_colour", "critical_case",
     "critical_layer", "strain_margin_figure", "buckling_figure",
 ]
 
@@ -49,6 +50,37 @@ def margin_colour(margin) -> str:
             a, b = _hex_rgb(c0), _hex_rgb(c1)
             return "#%02x%02x%02x" % tuple(round(x + u * (y - x)) for x, y in zip(a, b))
     return MARGIN_SCALE[-1][1]
+
+
+#: the bands of the panel-buckling map: finer near zero, where a panel passes or fails
+BUCKLING_BANDS = (-1.0, -0.5, -0.25, -0.1, 0.0, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0)
+
+
+def buckling_band(margin) -> int | None:
+    """The band of :data:`BUCKLING_BANDS` holding ``margin`` (clamped to
+    :data:`MARGIN_RANGE`; a band holds its lower edge, so zero is never in a failing band);
+    ``None`` for no margin (not in compression)."""
+    if margin is None or not math.isfinite(float(margin)):
+        return None
+    m = float(margin)
+    return sum(m >= e for e in BUCKLING_BANDS[1:-1])
+
+
+def band_colour(band: int | None) -> str:
+    """The fill of a band: :func:`margin_colour` of its middle (grey for ``None``)."""
+    if band is None:
+        return NO_BUCKLING
+    return margin_colour(0.5 * (BUCKLING_BANDS[band] + BUCKLING_BANDS[band + 1]))
+
+
+def _band_scale() -> list:
+    """A stepped colour scale on :data:`MARGIN_RANGE` that shows the bands' fills."""
+    lo, hi = MARGIN_RANGE
+    scale = []
+    for k in range(len(BUCKLING_BANDS) - 1):
+        c = band_colour(k)
+        scale += [[(BUCKLING_BANDS[k] - lo) / (hi - lo), c], [(BUCKLING_BANDS[k + 1] - lo) / (hi - lo), c]]
+    return scale
 
 
 def _margin_colorbar(title: str = "margin") -> dict:
@@ -146,8 +178,9 @@ def strain_margin_figure(result: Mapping, case_index: int = 0, layer_index: int 
 
 
 def buckling_figure(result: Mapping, case_index: int = 0, surface: str = "upper") -> go.Figure:
-    """Panel buckling margins of one skin: each panel a polygon coloured by its margin
-    (grey: not in compression, no buckling)."""
+    """Panel buckling margins of one skin: each panel a polygon coloured by the band of
+    :data:`BUCKLING_BANDS` its margin falls in (grey: not in compression, no buckling); the
+    colour bar is stepped to the same bands, the hover gives each panel's exact margin."""
     cases = _margin_cases(result)
     if not cases:
         return empty_figure(no_margins_text(result))
@@ -157,16 +190,18 @@ def buckling_figure(result: Mapping, case_index: int = 0, surface: str = "upper"
     if not panels:
         return empty_figure(f"No buckling panels on the {surface} skin")
     fig = go.Figure()
-    by_colour: dict[str, list] = {}
+    # one filled trace per band of BUCKLING_BANDS: about ten traces, not one per panel
+    # (plotly's time grows with the traces: 36 panels drew in 85 ms, banded in about 40)
+    by_band: dict[int | None, list] = {}
     for p in panels:
-        by_colour.setdefault(margin_colour(p.get("margin")), []).append(p)
-    for colour, group in by_colour.items():  # one filled trace per colour: few traces
+        by_band.setdefault(buckling_band(p.get("margin")), []).append(p)
+    for band, group in sorted(by_band.items(), key=lambda kv: -1 if kv[0] is None else kv[0]):
         h, v = [], []
         for p in group:
             c = np.asarray(p["corners"], float)
             h += c[:, 1].tolist() + [c[0, 1], None]
             v += c[:, 0].tolist() + [c[0, 0], None]
-        fig.add_trace(go.Scatter(x=h, y=v, mode="lines", fill="toself", fillcolor=colour,
+        fig.add_trace(go.Scatter(x=h, y=v, mode="lines", fill="toself", fillcolor=band_colour(band),
                                  line=dict(color="white", width=1), hoverinfo="skip",
                                  showlegend=False))
     cx, cy, info = [], [], []
@@ -191,7 +226,7 @@ def buckling_figure(result: Mapping, case_index: int = 0, surface: str = "upper"
     fig.add_trace(go.Scatter(x=[cy[0]], y=[cx[0]], mode="markers", hoverinfo="skip",
                              showlegend=False, marker=dict(
                                  size=0.1, opacity=0, color=[0], cmin=lo, cmax=hi,
-                                 colorscale=MARGIN_SCALE, showscale=True,
+                                 colorscale=_band_scale(), showscale=True,
                                  colorbar=_margin_colorbar("buckling margin"))))
     ms = [float(p["margin"]) for p in panels if p.get("margin") is not None]
     n_t = sum(p.get("margin") is None for p in panels)

@@ -286,10 +286,10 @@ def test_run_callback_keeps_the_last_good_design_on_an_error(dash_app):
     import app.pages.design as page
 
     values, template = _default_values()
-    ok = page.run_design(values=values, template=template, m_value=0, c_value=0)
+    ok = page.run_design(values=values, template=template)
     assert ok["error_hidden"] and ok["current"]["design"]["name"] == values["name"]
     assert "?d=" in ok["share"]
-    bad = page.run_design(values=dict(values, sweep=75), template=template, m_value=0, c_value=0)
+    bad = page.run_design(values=dict(values, sweep=75), template=template)
     assert not bad["error_hidden"] and bad["current"] is dash.no_update
     assert bad["status"] is dash.no_update and bad["table"] is dash.no_update
     saved = page.save_design(1, ok["current"])

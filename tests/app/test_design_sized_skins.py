@@ -101,7 +101,7 @@ def test_sized_design_round_trips_through_the_page_state_exactly(which, request,
     linked, _v, t_link = files.check_design(files.decode_design(token))
     assert _skins(linked) == _skins(sized) and kept_skins.sized_skins(t_link) is not None
     # save (the page's download) -> upload
-    res = page.run_design(values=values, template=template, m_value=0, c_value=0)
+    res = page.run_design(values=values, template=template)
     assert res["error_hidden"] and _skins(res["current"]["design"]) == _skins(sized)
     assert files.decode_design(res["share"].split("?d=")[1]) == res["current"]["design"]
     saved = page.save_design(1, res["current"])["content"]
@@ -259,7 +259,7 @@ def test_page_callbacks_show_the_badge_and_disable_the_thickness_inputs(sized, d
     with pytest.raises(dash.exceptions.PreventUpdate):
         page.replace_sized_skins(1, new_template)
     # the status shows the engine's skin weight
-    res = page.run_design(values=values, template=template, m_value=0, c_value=0)
+    res = page.run_design(values=values, template=template)
     w = engine.run(sized)["weight"]["skins"]
     shown = [s for s in res["status"] if "design-weight-skins" in str(s)][0]
     assert float(str(shown.children[1].children).split()[0]) == pytest.approx(w, rel=1e-3)
