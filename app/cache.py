@@ -190,6 +190,14 @@ def run_with_info(design: dict) -> tuple[dict, bool]:
     return _through_cache(cache_key(design), lambda: engine.run(design))
 
 
+def is_cached(design: dict) -> bool:
+    """Whether the engine result of ``design`` is in the cache (nothing is computed)."""
+    try:
+        return get_cache().get(cache_key(design), default=None) is not None
+    except Exception:  # noqa: BLE001 - an invalid design or an unreachable cache: no
+        return False
+
+
 def cached_run(design: dict) -> dict:
     """``engine.run(design)``, through the disk cache."""
     return run_with_info(design)[0]

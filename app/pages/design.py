@@ -61,6 +61,7 @@ from app import design_views, figures, library_ui, validate
 from app.cache import (
     SESSION_COOKIE,
     cached_figure,
+    is_cached,
     keep_working_design,
     run_with_info,
     valid_session_id,
@@ -71,6 +72,7 @@ from app.design_layout import (
     FLUTTER_CAPTION,
     FLUTTER_CAPTION_OFF,
     GRAPHS,
+    MODE_VIEW_OPTIONS,
     POSITIONS_ID,
     VALUE_IDS,
     form,
@@ -175,7 +177,7 @@ def _initial(d: str | None, preset: str | None, library: str | None = None, vers
 def layout(d: str | None = None, preset: str | None = None, library: str | None = None,
            version: str | None = None, **_query):
     values, template, shown_preset, message = _initial(d, preset, library, version)
-    return html.Div(className="page design-page", children=[
+    page = html.Div(className="page design-page", children=[
         html.Div(className="page-head", children=[
             html.H1("Wing design"),
             html.P(className="lead", children=(
@@ -199,6 +201,67 @@ def layout(d: str | None = None, preset: str | None = None, library: str | None 
             html.Main(results(message), className="main"),
         ]),
     ])
+    _prefill(page, {**_KIND_OUTPUTS, **_SIZED_OUTPUTS}, {
+        **dict(zip(_KIND_OUTPUTS, show_structure_kind(template))),
+        **dict(zip(_SIZED_OUTPUTS, show_sized_skins(template)))})
+    _prefill_results(page, values, template)
+    return page
+
+
+def _prefill(page, outputs: dict, values: dict) -> None:
+    """Set in the layout ``page`` each value of ``values`` (not ``no_update``) on the
+    component and property its key's Output in ``outputs`` names."""
+    props: dict[str, dict] = {}
+    for key, value in values.items():
+        if value is not no_update:
+            out = outputs[key]
+            props.setdefault(out.component_id, {})[out.component_property] = value
+
+    def walk(c):
+        if isinstance(c, (list, tuple)):
+            for x in c:
+                walk(x)
+            return
+        if not hasattr(c, "_type"):
+            return
+        for prop, value in props.get(getattr(c, "id", None), {}).items():
+            setattr(c, prop, value)
+        walk(getattr(c, "children", None))
+    walk(page)
+
+
+def _prefill_results(page, values: dict, template: dict) -> None:
+    """A design whose result is in the cache comes with its numbers, views and menus in the
+    layout, and with their digests (``design-shown``, ``design-drawn``): the page draws it as it
+    mounts, and the first calls of the solve and the views find nothing to send.  (Without a
+    cached result the page asks for it, its placeholders say "Solving…".)"""
+    values, template = _as_browser_sends(values), _as_browser_sends(template)
+    try:
+        design = builder.build_design(values, template)
+        if not is_cached(design):
+            return
+        solved = run_design(values, template)
+        if solved["current"] is no_update:
+            return
+        views = draw_views(solved["current"], 0, MODE_VIEW_OPTIONS[0]["value"], "thickness", 0, None,
+                           BUCKLING_SKINS[0], 0, None, None, {})
+        geometry, note = update_geometry(values, template, None)
+        planform_fig = draw_planform(geometry)
+    except Exception:  # noqa: BLE001 - the page opens with its placeholders; the callbacks retry
+        log.exception("could not fill the Design page from the cache")
+        return
+    _prefill(page, {**_SOLVE_OUTPUTS, **_VIEW_OUTPUTS, **_PLANFORM_OUTPUTS},
+             {**{k: v for k, v in solved.items() if k not in ("history", "undo_off", "redo_off")},
+              **views, "geometry": geometry, "airfoil_note": note, "planform": planform_fig})
+
+
+def _as_browser_sends(data):
+    """``data`` as the browser hands it back (JSON from JavaScript, where 192.0 is 192): the
+    layout's first answers then equal those of the callbacks' first calls, digits and all."""
+    def number(text: str):
+        x = float(text)
+        return int(x) if x.is_integer() and abs(x) < 2**53 else x
+    return json.loads(json.dumps(data), parse_float=number)
 
 
 def _share_url(token: str) -> str:
@@ -216,22 +279,25 @@ def _share_url(token: str) -> str:
 _VALUES = {k: Input(i, "value") for k, i in VALUE_IDS.items()}
 
 
+_SOLVE_OUTPUTS = dict(
+    current=Output("design-current", "data"),
+    error=Output("design-error", "children"),
+    error_hidden=Output("design-error", "hidden"),
+    status=Output("design-status", "children"),
+    warnings=Output("design-warnings-wrap", "children"),
+    share=Output("design-share-url", "value"),
+    table=Output("design-modes-wrap", "children"),
+    governing=Output("design-governing-body", "children"),
+    governing_off=Output("design-governing-show", "hidden"),
+    history=Output("design-history", "data"),
+    undo_off=Output("design-undo", "disabled"),
+    redo_off=Output("design-redo", "disabled"),
+    shown=Output("design-shown", "data"),
+)
+
+
 @callback(
-    output=dict(
-        current=Output("design-current", "data"),
-        error=Output("design-error", "children"),
-        error_hidden=Output("design-error", "hidden"),
-        status=Output("design-status", "children"),
-        warnings=Output("design-warnings-wrap", "children"),
-        share=Output("design-share-url", "value"),
-        table=Output("design-modes-wrap", "children"),
-        governing=Output("design-governing-body", "children"),
-        governing_off=Output("design-governing-show", "hidden"),
-        history=Output("design-history", "data"),
-        undo_off=Output("design-undo", "disabled"),
-        redo_off=Output("design-redo", "disabled"),
-        shown=Output("design-shown", "data"),
-    ),
+    output=_SOLVE_OUTPUTS,
     inputs=dict(values=_VALUES, template=Input("design-template", "data"),
                 history=State("design-history", "data"), shown=State("design-shown", "data")),
     running=[(Output("design-status", "className"), "summary busy", "summary")],
@@ -244,6 +310,7 @@ def run_design(values, template, history=None, shown=None):
     pass over all its components.  The views and their menus come from :func:`draw_views`,
     asked for at the same time."""
     out = _run_design(values, template, history)
+    out["history"] = _changed(history, out["history"])
     shown = shown if isinstance(shown, dict) else {}
     digests = {**{k: v for k, v in shown.items() if k in SHOWN}, **{
         k: _digest(out[k]) for k in SHOWN if out.get(k, no_update) is not no_update}}
@@ -251,9 +318,10 @@ def run_design(values, template, history=None, shown=None):
                       and shown.get(k) == digests[k]}, "shown": digests}
 
 
-#: the outputs of :func:`run_design` sent only when they change (no other callback writes them)
-SHOWN = ("error", "error_hidden", "status", "warnings", "share", "table", "governing", "governing_off",
-         "undo_off", "redo_off")
+#: the outputs of :func:`run_design` sent only when they change (no other callback writes them;
+#: the solved design's store among them: the views redraw only for a new one)
+SHOWN = ("current", "error", "error_hidden", "status", "warnings", "share", "table", "governing",
+         "governing_off", "undo_off", "redo_off")
 
 
 def _run_design(values, template, history) -> dict:
@@ -315,9 +383,14 @@ def _changed(old, new):
     return no_update if new == old and type(new) is type(old) else new
 
 
+_PLANFORM_OUTPUTS = dict(geometry=Output("design-geometry", "data"),
+                         airfoil_note=Output("design-airfoil-note", "children"),
+                         planform=Output("design-planform-fig", "figure"))
+
+
 @callback(
-    Output("design-geometry", "data"),
-    Output("design-airfoil-note", "children"),
+    _PLANFORM_OUTPUTS["geometry"],
+    _PLANFORM_OUTPUTS["airfoil_note"],
     inputs=dict(values=_VALUES, template=Input("design-template", "data")),
     state=dict(previous=State("design-geometry", "data")),
 )
@@ -332,7 +405,9 @@ def update_geometry(values, template, previous):
     geometry = builder.geometry_of(design)
     af = design["planform"]["airfoils"]
     note = f"Root: {fields.section_name(af['root'])} · tip: {fields.section_name(af['tip'])}"
-    return (no_update if geometry == previous else geometry), note
+    if geometry == previous:         # the note is the geometry's too
+        return no_update, no_update
+    return geometry, note
 
 
 def _n_modes(result: dict) -> int:
@@ -367,7 +442,8 @@ def _figure(result: dict, name: str, args: tuple, build):
     return cached_figure(name, h, args, build) if isinstance(h, str) and h else build()
 
 
-@callback(Output("design-planform-fig", "figure"), Input("design-geometry", "data"))
+# not called for the layout's own geometry (drawn there, or asked for by update_geometry)
+@callback(_PLANFORM_OUTPUTS["planform"], Input("design-geometry", "data"), prevent_initial_call=True)
 def draw_planform(geometry):
     """The plan view of the geometry store (one that does not fit
     :data:`app.designs.builder.GEOMETRY` updates nothing)."""
@@ -574,6 +650,7 @@ _MENU_VALUES = ("m_value", "c_value", "mc_value", "b_skin", "s_layer", "ml_layer
                 # a layer picked sends its map alone (the others are unchanged)
                 s_layer=Input("design-skins-layer", "value"), m_layer=Input("design-margin-layer", "value"),
                 f_class=State("design-flutter-caption", "className"), drawn=State("design-drawn", "data")),
+    prevent_initial_call=True,   # the layout's own views are drawn there, or come with the solve
 )
 def draw_views(current, mode, m_view, s_view, case, m_case, b_skin, s_layer=None, m_layer=None,
                f_class=None, drawn=None):
@@ -732,7 +809,7 @@ def load_design(preset, contents, filename, reset=None):
                 contents=None if trigger == "design-upload" else no_update)
 
 
-@callback(
+_KIND_OUTPUTS = {f"kind{i}": o for i, o in enumerate([
     Output("design-members-block", "hidden"),
     Output("design-members-note", "hidden"),
     Output("design-members-note", "children"),
@@ -740,9 +817,11 @@ def load_design(preset, contents, filename, reset=None):
     Output("design-t-root-label", "children"),
     Output("design-t-tip-label", "children"),
     Output("design-kind-note", "children"),
-    Output("design-skins-title", "children"),
-    Input("design-template", "data"),
-)
+    Output("design-skins-title", "children")])}
+
+
+# not called for the layout's own template: layout() fills these in
+@callback(*_KIND_OUTPUTS.values(), Input("design-template", "data"), prevent_initial_call=True)
 
 
 def show_structure_kind(template):
@@ -765,13 +844,14 @@ _LOCK_OUTPUTS = [Output(fields.FIELD[k].slider_id, "disabled") for k in LOCKABLE
     [Output(fields.FIELD[k].input_id, "disabled") for k in LOCKABLE_KEYS]
 
 
-@callback(
+_SIZED_OUTPUTS = {f"sized{i}": o for i, o in enumerate([
     Output("design-sized-skins", "hidden"),
     Output("design-sized-note", "children"),
     Output("design-lower-same", "options"),
-    *_LOCK_OUTPUTS,
-    Input("design-template", "data"),
-)
+    *_LOCK_OUTPUTS])}
+
+
+@callback(*_SIZED_OUTPUTS.values(), Input("design-template", "data"), prevent_initial_call=True)
 
 
 def show_sized_skins(template):

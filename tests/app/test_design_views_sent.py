@@ -42,16 +42,17 @@ def test_the_solve_sends_only_the_outputs_that_changed(dash_app):
     # the status says "from the cache" the second time; the third time nothing has changed
     second = page.run_design(values=values, template=template, history=first["history"],
                              shown=first["shown"])
-    again = page.run_design(values=values, template=template, history=second["history"],
-                            shown=second["shown"])
+    history = first["history"] if second["history"] is dash.no_update else second["history"]
+    again = page.run_design(values=values, template=template, history=history, shown=second["shown"])
     # the same design: the numbers, tables, link and governing margin are on the page already
     assert _sent(again, page.SHOWN) == set(), again
-    assert again["current"]["hash"] == first["current"]["hash"]
+    assert again["current"] is dash.no_update          # the same design: the views are not redrawn
+    assert again["history"] is dash.no_update          # and the undo history has it already
     # another semispan: the numbers and the link change, the error box stays hidden (not sent)
     longer = page.run_design(values=dict(values, semispan=float(values["semispan"]) + 12),
-                             template=template, history=again["history"], shown=again["shown"])
+                             template=template, history=history, shown=again["shown"])
     sent = _sent(longer, page.SHOWN)
-    assert {"status", "share", "table"} <= sent, sent
+    assert {"current", "status", "share", "table"} <= sent, sent
     assert "error" not in sent and "error_hidden" not in sent, sent
     # an error is sent, and its clearing after it
     bad = page.run_design(values=dict(values, sweep=75), template=template, history=longer["history"],
@@ -118,18 +119,79 @@ def test_buckling_bands_never_straddle_zero_and_keep_few_traces():
 
 
 @pytest.mark.parametrize("key", ["semispan", "nspars"])
-def test_the_slider_sync_writes_no_typed_entry_as_an_output(key):
+def test_the_slider_sync_writes_no_typed_entry_as_an_output(key, dash_app):
     """The solve reads the typed entries; a callback with one of them as an output makes Dash
     hold the solve back until that callback has run (about 50 ms per change in Chromium), so
     the slider sync hands its value on with ``set_props`` and outputs the slider alone."""
     from dash._callback import GLOBAL_CALLBACK_LIST
 
-    import app.main  # noqa: F401 - registers the callbacks
     from app.designs import fields
 
     f = fields.FIELD[key]
-    syncs = [cb for cb in GLOBAL_CALLBACK_LIST
+    # the registered callbacks: still in dash's global list, or moved into the app once it served
+    callbacks = list(GLOBAL_CALLBACK_LIST) + list(getattr(dash_app, "_callback_list", []))
+    syncs = [cb for cb in callbacks
              if any(f"{i['id']}.{i['property']}" == f"{f.slider_id}.value" for i in cb.get("inputs", []))]
     assert len(syncs) == 1, syncs
     assert f"{f.input_id}.value" not in syncs[0]["output"], syncs[0]["output"]
     assert f"{f.slider_id}.value" in syncs[0]["output"]
+
+
+def _find(c, id_):
+    if isinstance(c, (list, tuple)):
+        for x in c:
+            r = _find(x, id_)
+            if r is not None:
+                return r
+        return None
+    if not hasattr(c, "_type"):
+        return None
+    if getattr(c, "id", None) == id_:
+        return c
+    return _find(getattr(c, "children", None), id_)
+
+
+def _js(x):
+    """``x`` through JavaScript's JSON: a float with no fraction comes back an integer."""
+    if isinstance(x, dict):
+        return {k: _js(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_js(v) for v in x]
+    if isinstance(x, float) and x.is_integer():
+        return int(x)
+    return x
+
+
+def test_a_cached_design_opens_drawn_and_its_first_calls_send_nothing(dash_app):
+    """The layout of a design whose result is cached carries its numbers, views and menus and
+    their digests: the page draws as it mounts, and the solve's first call (with the values
+    as the browser sends them back: JSON, 192.0 as 192) sends nothing but its digests."""
+    import json
+
+    import app.pages.design as page
+
+    with dash_app.server.test_request_context("/design"):
+        values, template, *_ = page._initial(None, None)
+        values = {k: values.get(k) for k in page.VALUE_IDS}
+        page.run_design(values=values, template=template)          # another user solved it
+        lay = page.layout()
+        mode = _find(lay, "design-mode-fig").figure
+        assert "Solving" not in json.dumps(mode) and mode["data"], "the mode figure is not drawn"
+        assert "design-weight-total" in json.dumps(_find(lay, "design-status").children, default=str)
+        drawn, shown = _find(lay, "design-drawn").data, _find(lay, "design-shown").data
+        assert set(FIGURES) <= set(drawn) and set(page.SHOWN) <= set(shown)
+        assert _find(lay, "design-margin-case").value in [o["value"] for o in _find(lay, "design-margin-case").options]
+        first = page.run_design(values=_js(values), template=_js(template), shown=shown)
+        assert _sent(first, page.SHOWN) == set(), _sent(first, page.SHOWN)
+
+
+def test_a_design_not_in_the_cache_opens_with_placeholders(dash_app, monkeypatch):
+    import json
+
+    import app.pages.design as page
+
+    monkeypatch.setattr(page, "is_cached", lambda design: False)
+    with dash_app.server.test_request_context("/design"):
+        lay = page.layout()
+    assert "Solving" in json.dumps(_find(lay, "design-mode-fig").figure)
+    assert _find(lay, "design-drawn").data == {} and _find(lay, "design-shown").data == {}

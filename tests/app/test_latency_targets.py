@@ -207,3 +207,34 @@ def test_a_change_draws_its_figures_from_one_response(dash_duo, dash_app):
         assert f"{fig}.figure" in views[0], (fig, views[0])
     assert len(requests) <= 4, requests
     assert dash_duo.driver.execute_script(_ALL_DRAWN)
+
+
+@pytest.mark.browser
+def test_a_cached_design_opens_drawn_without_asking_for_its_views(dash_duo, dash_app):
+    """A first load of a design the server has solved (a new browser session): the layout
+    carries its numbers and figures, so the page asks for no figure -- only the solve's and the
+    geometry's first calls go, and they find nothing to send but their digests (before: the
+    views and the planform were asked for after the solve, two more round trips and redraws)."""
+    from dash.testing.wait import until
+
+    dash_duo.driver.set_window_size(1600, 1000)
+    dash_duo.start_server(dash_app)
+    dash_duo.wait_for_page(url=f"{dash_duo.server_url}/design", timeout=20)   # solves it
+    dash_duo.wait_for_element("#design-weight-total", timeout=60)
+    until(lambda: dash_duo.driver.execute_script(_ALL_DRAWN), timeout=30)
+    dash_duo.driver.delete_all_cookies()
+    dash_duo.driver.execute_script("window.sessionStorage.clear();")
+    hook = dash_duo.driver.execute_cdp_cmd("Page.addScriptToEvaluateOnNewDocument",
+                                           {"source": _COUNT_REQUESTS})
+    try:
+        dash_duo.driver.get(f"{dash_duo.server_url}/design")
+        dash_duo.wait_for_element("#design-weight-total", timeout=30)
+        until(lambda: dash_duo.driver.execute_script(_ALL_DRAWN), timeout=30)
+        time.sleep(2.0)
+        requests = dash_duo.driver.execute_script("return window._swRequests;")
+    finally:
+        dash_duo.driver.execute_cdp_cmd("Page.removeScriptToEvaluateOnNewDocument",
+                                        {"identifier": hook["identifier"]})
+    print("\nrequests of a first load:", requests)
+    assert not [r for r in requests if "figure" in r], requests
+    assert len(requests) <= 3, requests          # the page's content, the solve, the geometry
