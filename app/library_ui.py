@@ -39,7 +39,7 @@ from app.library.store import (
 from app.library.summary import summarise
 from engine.design import SpecError
 
-__all__ = ["PAGES", "save_block", "ids", "library_design", "sizing_record", "saved_message"]
+__all__ = ["PAGES", "save_block", "ids", "suggested_name", "library_design", "sizing_record", "saved_message"]
 
 log = logging.getLogger(__name__)
 
@@ -126,6 +126,11 @@ def _save(name, tags, notes, design, sizing=None) -> tuple[list, str]:
 def _design_name(design: Any) -> str | None:
     name = design.get("name") if isinstance(design, dict) else None
     return name.strip()[:NAME_MAX_CHARS] if isinstance(name, str) and name.strip() else None
+
+
+#: the name the Design page's save block suggests for a design (trimmed, cut at NAME_MAX_CHARS;
+#: None without one): the layout's, as the browser's prefill below computes it
+suggested_name = _design_name
 
 
 def _prefill(name: str | None, current: Any, auto: Any):

@@ -7,10 +7,14 @@ build a wing design file (:func:`app.designs.builder.build_design`, the same JSO
 CLI and the presets); it goes through the result cache
 (:func:`app.cache.run_with_info`, keyed by the design hash).  The planform is drawn from
 the inputs at once (``update_geometry``, ``draw_planform``: no engine call); the solve
-(``run_design``) fills the numbers, tables and menus, and one callback (``draw_views``)
-draws every other figure of the result from the figure cache, in one response that carries
-only the views that changed (their digests are kept in ``design-drawn``): a layer picked
-sends its own map alone.  With the "Flutter" box on (:mod:`app.designs.flutter`)
+(``run_design``) fills the numbers and tables, and then one callback (``draw_views``) draws
+every other figure of the result from the figure cache with its menus, in one response.
+Both send only what changed (digests of what the page shows in ``design-shown`` and
+``design-drawn``): a mode or layer picked sends its own figure alone.  A design whose result
+is in the cache opens with its numbers, figures and digests in the layout
+(:func:`_prefill_results`): the page draws as it mounts and asks for no figure.  The slider
+sync outputs the slider alone (the typed entry by ``set_props``), so that Dash asks for the
+solve at once.  With the "Flutter" box on (:mod:`app.designs.flutter`)
 the design asks for the engine's flutter sweep and ``flutter_view`` gives V-g and V-f
 (:mod:`app.wing_figures.flutter`) with their caption.  Invalid inputs (:class:`app.designs.fields.FormError`) and
 designs (``engine.design.SpecError``) are reported in ``design-error`` and the last good
@@ -250,9 +254,15 @@ def _prefill_results(page, values: dict, template: dict) -> None:
     except Exception:  # noqa: BLE001 - the page opens with its placeholders; the callbacks retry
         log.exception("could not fill the Design page from the cache")
         return
-    _prefill(page, {**_SOLVE_OUTPUTS, **_VIEW_OUTPUTS, **_PLANFORM_OUTPUTS},
+    # the save block's name, as its prefill (which follows design-current) would have set it:
+    # Dash does not call that for the layout's own design-current
+    name = library_ui.suggested_name(solved["current"]["design"])
+    lib = library_ui.ids("design")
+    _prefill(page, {**_SOLVE_OUTPUTS, **_VIEW_OUTPUTS, **_PLANFORM_OUTPUTS,
+                    "lib_name": Output(lib["name"], "value"), "lib_auto": Output(lib["auto"], "data")},
              {**{k: v for k, v in solved.items() if k not in ("history", "undo_off", "redo_off")},
-              **views, "geometry": geometry, "airfoil_note": note, "planform": planform_fig})
+              **views, "geometry": geometry, "airfoil_note": note, "planform": planform_fig,
+              **({"lib_name": name, "lib_auto": name} if name else {})})
 
 
 def _as_browser_sends(data):

@@ -13,18 +13,18 @@ How it is measured (headless Chromium on this machine, the app's own server in a
   page shows its numbers and every figure, for a browser that has not seen the app (a new
   session), with the server's cache warm (another user solved the default design before).
 
-The issue's targets are NOT all met on this 2-core machine (README "Speed in the browser").
-Measured on a quiet machine: a cached change shows its numbers in 0.16-0.23 s (before this
-round of work 0.24-0.43 s) and all its figures in 0.57-0.90 s (1.5 s); the Design page's first
-load takes 2.7 s to every figure (5.2 s, then to two figures), the other pages 0.3-1.1 s.
-What is left is the browser's own work:
-Dash's renderer spends about 75 ms between the key and the request (every one of the page's
-~450 components is checked on each store update) and about 60 ms from the answer to the new
-numbers on screen; drawing the nine figures takes 250-350 ms of Chromium's main thread in
-software rendering; the first load parses the 4.8 MB plotly.js (about 2 s).  The server answers
-each cached callback in 10-60 ms.  So these tests assert regression bounds, about three times
-what is measured quietly (the suite runs them beside other work), named as such; each run
-prints what it measured (``-s`` shows it).
+Measured on this 2-core machine (2026-12-21, README "Speed in the browser"): a cached change
+shows its numbers in 0.12-0.13 s (median; 0.09-0.10 s once the page has run a few changes)
+and every figure in 0.40-0.50 s (median 0.45 s), the Design page's first load draws every
+figure in 1.2-1.9 s (typically 1.4-1.5 s), the other pages open in 0.3-0.6 s.  The targets
+are met for a change and, about, for the first load; the spread is the machine's (a shared
+VM: the same run varies by a third).  What made the difference: the solve is asked for at once
+(the slider sync no longer outputs the typed entry, which made Dash wait for it), the solve and
+the views send only what changed, a cached design opens with its figures in the layout, and
+the component libraries (plotly.js too) load with the page.  So these tests assert regression
+bounds, about three times the medians (the suite runs them beside other work), and print
+what they measured (``-s`` shows it); ``test_a_cached_design_opens_drawn_without_asking_for_its_views``
+and ``test_a_change_draws_its_figures_from_one_response`` hold the structure the numbers rest on.
 """
 from __future__ import annotations
 
@@ -35,8 +35,8 @@ import pytest
 
 #: the issue's targets (ms)
 NUMBERS_MS, FIGURES_MS, FIRST_LOAD_MS = 150.0, 500.0, 1500.0
-#: regression bounds where the targets are not met yet (ms): about three times the quiet values
-NUMBERS_BOUND_MS, FIGURES_BOUND_MS, DESIGN_FIRST_LOAD_BOUND_MS = 700.0, 3000.0, 9000.0
+#: regression bounds (ms): about three times the medians measured on a quiet machine
+NUMBERS_BOUND_MS, FIGURES_BOUND_MS, DESIGN_FIRST_LOAD_BOUND_MS = 400.0, 1500.0, 4500.0
 #: the other pages' first load meets FIRST_LOAD_MS on a quiet machine (0.3-1.1 s) but not under
 #: a parallel test run: their regression bound (ms)
 PAGE_FIRST_LOAD_BOUND_MS = 3000.0
@@ -155,8 +155,11 @@ def test_a_cached_change_updates_numbers_and_figures_in_time(dash_duo, dash_app)
     print(f"\ncached change: numbers {[round(x) for x in numbers]} ms (median "
           f"{statistics.median(numbers):.0f}), figures {[round(x) for x in figures]} ms (median "
           f"{statistics.median(figures):.0f})")
-    assert max(numbers) <= NUMBERS_BOUND_MS, numbers       # target NUMBERS_MS: not met
-    assert max(figures) <= FIGURES_BOUND_MS, figures       # target FIGURES_MS: not met
+    print(f"targets: numbers {NUMBERS_MS:.0f} ms {'met' if statistics.median(numbers) <= NUMBERS_MS else 'NOT met'}"
+          f", figures {FIGURES_MS:.0f} ms {'met' if statistics.median(figures) <= FIGURES_MS else 'NOT met'}"
+          " (medians, this run)")
+    assert max(numbers) <= NUMBERS_BOUND_MS, numbers
+    assert max(figures) <= FIGURES_BOUND_MS, figures
 
 
 @pytest.mark.browser
@@ -184,7 +187,8 @@ def test_the_first_page_load_is_quick(dash_duo, dash_app):
     met = max(ms for p, ms in loads if p != "/design") <= FIRST_LOAD_MS
     print(f"the other pages {'meet' if met else 'do not meet'} the {FIRST_LOAD_MS:.0f} ms target on this run")
     assert max(ms for p, ms in loads if p != "/design") <= PAGE_FIRST_LOAD_BOUND_MS, loads
-    assert dict(loads)["/design"] <= DESIGN_FIRST_LOAD_BOUND_MS, loads   # target FIRST_LOAD_MS: not met
+    print(f"the Design page {'meets' if dict(loads)['/design'] <= FIRST_LOAD_MS else 'does not meet'} it")
+    assert dict(loads)["/design"] <= DESIGN_FIRST_LOAD_BOUND_MS, loads
 
 
 @pytest.mark.browser
