@@ -32,23 +32,29 @@ def empty_figure(text: str, height: int = 300) -> go.Figure:
 _PERSISTED = ("Input", "Dropdown", "Checklist", "RadioItems", "Slider", "Textarea")
 
 
+def each_component(tree, visit) -> None:
+    """Call ``visit(c)`` for every Dash component in ``tree`` (a component or a list of
+    them), parents before their children."""
+    if isinstance(tree, (list, tuple)):
+        for x in tree:
+            each_component(x, visit)
+        return
+    if not hasattr(tree, "_type"):
+        return
+    visit(tree)
+    each_component(getattr(tree, "children", None), visit)
+
+
 def persisted(component, *, skip: tuple[str, ...] = ()):
     """``component`` with every form control in it (inputs, dropdowns, checklists, radio
     items, sliders, text areas with a string id, except the ids in ``skip``) keeping what the
     user entered for the browser session: leave the page, or reload it, and the form comes back
     as it was left (Dash ``persistence``, kept in the tab's sessionStorage)."""
-    def walk(c):
-        if isinstance(c, (list, tuple)):
-            for x in c:
-                walk(x)
-            return
-        if not hasattr(c, "_type"):
-            return
+    def keep(c):
         cid = getattr(c, "id", None)
         if c._type in _PERSISTED and c._namespace == "dash_core_components" and isinstance(cid, str) \
                 and cid not in skip:
             c.persistence = True
             c.persistence_type = "session"
-        walk(getattr(c, "children", None))
-    walk(component)
+    each_component(component, keep)
     return component

@@ -71,6 +71,7 @@ from app.cache import (
     valid_session_id,
     working_design,
 )
+from app.components import each_component
 from app.design_layout import (
     BUCKLING_SKINS,
     FLUTTER_CAPTION,
@@ -221,17 +222,10 @@ def _prefill(page, outputs: dict, values: dict) -> None:
             out = outputs[key]
             props.setdefault(out.component_id, {})[out.component_property] = value
 
-    def walk(c):
-        if isinstance(c, (list, tuple)):
-            for x in c:
-                walk(x)
-            return
-        if not hasattr(c, "_type"):
-            return
+    def fill(c):
         for prop, value in props.get(getattr(c, "id", None), {}).items():
             setattr(c, prop, value)
-        walk(getattr(c, "children", None))
-    walk(page)
+    each_component(page, fill)
 
 
 def _prefill_results(page, values: dict, template: dict) -> None:
