@@ -14,14 +14,15 @@ How it is measured (headless Chromium on this machine, the app's own server in a
   session), with the server's cache warm (another user solved the default design before).
 
 Measured on this 2-core machine (2026-12-21, README "Speed in the browser"): a cached change
-shows its numbers in 0.12-0.13 s (median; 0.09-0.10 s once the page has run a few changes)
-and every figure in 0.40-0.50 s (median 0.45 s), the Design page's first load draws every
-figure in 1.2-1.9 s (typically 1.4-1.5 s), the other pages open in 0.3-0.6 s.  The targets
-are met for a change and, about, for the first load; the spread is the machine's (a shared
-VM: the same run varies by a third).  What made the difference: the solve is asked for at once
-(the slider sync no longer outputs the typed entry, which made Dash wait for it), the solve and
-the views send only what changed, a cached design opens with its figures in the layout, and
-the component libraries (plotly.js too) load with the page.  So these tests assert regression
+shows its numbers in 0.12-0.14 s (median; 0.09-0.10 s once the page has run a few changes)
+and every figure in 0.43-0.45 s (median, quiet; 0.56 s beside other work), the Design page's
+first load draws every figure in 1.2-1.5 s on a quiet machine (1.9 s beside other work), the
+other pages open in 0.3-1.0 s.  The targets are met by the medians on a quiet machine; the
+spread is the machine's (a shared VM: one run can be a third slower than the next).  What
+made the difference: the solve is asked for at once (the slider sync no longer outputs the
+typed entry, which made Dash wait for it), the solve and the views send only what changed, a
+cached design opens with its figures in the layout, and the component libraries (plotly.js
+too) load with the page.  So these tests assert regression
 bounds, about three times the medians (the suite runs them beside other work), and print
 what they measured (``-s`` shows it); ``test_a_cached_design_opens_drawn_without_asking_for_its_views``
 and ``test_a_change_draws_its_figures_from_one_response`` hold the structure the numbers rest on.
