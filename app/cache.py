@@ -95,6 +95,9 @@ class RedisStore:
     def delete(self, key: str) -> bool:
         return bool(self.client.delete(REDIS_PREFIX + key))
 
+    def __contains__(self, key: str) -> bool:
+        return bool(self.client.exists(REDIS_PREFIX + key))
+
     def close(self) -> None:
         self.client.close()
 
@@ -193,7 +196,7 @@ def run_with_info(design: dict) -> tuple[dict, bool]:
 def is_cached(design: dict) -> bool:
     """Whether the engine result of ``design`` is in the cache (nothing is computed)."""
     try:
-        return get_cache().get(cache_key(design), default=None) is not None
+        return cache_key(design) in get_cache()    # the key alone: the result is not read
     except Exception:  # noqa: BLE001 - an invalid design or an unreachable cache: no
         return False
 

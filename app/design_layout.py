@@ -130,7 +130,7 @@ def sync_js(f: fields.Field, positions: bool) -> str:
         if (v !== null && v !== undefined && typeof p === 'string' && p.trim()) {
             const n = p.split(/[\\s,;]+/).filter(s => s.length).length;
             if (n !== Number(v)) { set({'%s': {value: ''}}); }
-        }""" % (POSITIONS_ID.get(f.key, "") if positions else "") if positions else ""
+        }""" % POSITIONS_ID[f.key] if positions else ""
     args = "s, i, p" if positions else "s, i"
     return f"""
     function({args}) {{

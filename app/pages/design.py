@@ -312,14 +312,11 @@ def run_design(values, template, history=None, shown=None):
     in the undo history (``design-history``).  Outputs the page shows already are not sent
     again (their digests in ``design-shown``): each output sent costs the page's renderer a
     pass over all its components.  The views and their menus come from :func:`draw_views`,
-    asked for at the same time."""
+    which a new ``design-current`` calls."""
     out = _run_design(values, template, history)
     out["history"] = _changed(history, out["history"])
-    shown = shown if isinstance(shown, dict) else {}
-    digests = {**{k: v for k, v in shown.items() if k in SHOWN}, **{
-        k: _digest(out[k]) for k in SHOWN if out.get(k, no_update) is not no_update}}
-    return {**out, **{k: no_update for k in SHOWN if out.get(k, no_update) is not no_update
-                      and shown.get(k) == digests[k]}, "shown": digests}
+    sent, digests = _only_changed({k: out[k] for k in SHOWN}, shown)
+    return {**out, **sent, "shown": digests}
 
 
 #: the outputs of :func:`run_design` sent only when they change (no other callback writes them;
@@ -679,8 +676,9 @@ def draw_views(current, mode, m_view, s_view, case, m_case, b_skin, s_layer=None
     else:
         menus = view_menus(result, picked)
         views = _views(result, menus, m_view, s_view, f_class)
-    out = _unchanged_views({**views, **{k: v for k, v in menus.items() if k.endswith("options")}}, drawn)
-    return {**out, **{k: _changed(picked[k], menus[k]) for k in _MENU_VALUES}}
+    sent, digests = _only_changed({**views, **{k: v for k, v in menus.items() if k.endswith("options")}},
+                                  drawn)
+    return {**sent, "drawn": digests, **{k: _changed(picked[k], menus[k]) for k in _MENU_VALUES}}
 
 
 def _views(result: dict, menus: dict, m_view, s_view, f_class) -> dict:
@@ -706,13 +704,12 @@ def _digest(view) -> str:
     return hashlib.blake2b(json.dumps(view, default=plain).encode(), digest_size=16).hexdigest()
 
 
-def _unchanged_views(views: dict, drawn) -> dict:
-    """``views`` with ``no_update`` for each the page shows already (its digest in ``drawn``),
-    and the digests of all of them as ``drawn``."""
-    drawn = drawn if isinstance(drawn, dict) else {}
-    digests = {k: (drawn.get(k) if v is no_update else _digest(v)) for k, v in views.items()}
-    out = {k: (no_update if drawn.get(k) == digests[k] else v) for k, v in views.items()}
-    return {**out, "drawn": digests}
+def _only_changed(outputs: dict, shown) -> tuple[dict, dict]:
+    """(``outputs`` with ``no_update`` for each the page shows already -- its digest in
+    ``shown`` -- , the digests of all of them: an output not sent keeps the digest it had)."""
+    shown = shown if isinstance(shown, dict) else {}
+    digests = {k: (shown.get(k) if v is no_update else _digest(v)) for k, v in outputs.items()}
+    return {k: (no_update if shown.get(k) == digests[k] else v) for k, v in outputs.items()}, digests
 
 
 # ---- loading designs: presets and files (the shared link is read by layout())
